@@ -184,14 +184,17 @@ class RigModel:
     """Transient rig: thermal network, bearing state and structural vibration, stepped in rig time."""
 
     def __init__(self, params: RigParameters = RigParameters(), initial_temperature_c: float = 20.0,
-                 dynamics: bool = False) -> None:
+                 dynamics: bool = False, vibration: bool = True) -> None:
         """``dynamics``: the acceleration comes from the nonlinear cutter-bearing model's fast
         solver (model.dynamics: CSM forces, roller contacts, hub, modes); otherwise from the
-        excitation force applied to the modes directly (the first, lighter model)."""
+        excitation force applied to the modes directly (the first, lighter model).
+        ``vibration=False``: thermal and quasi-static state only; steps return no samples (for
+        hours of rig time, e.g. the temperature test, where no accelerometer is read)."""
         require_in_range("initial_temperature_c", initial_temperature_c, -20.0, 200.0)
         self.params = params
+        self.vibration = vibration
         self._dynamics = None
-        if dynamics:
+        if dynamics and vibration:
             from .dynamics.stepper import DynamicsStepper  # numba: compiled only when asked for
             self._dynamics = DynamicsStepper(params, params.sample_rate_hz, params.seed)
         self._network = ThermalNetwork(params.geometry, params.material, params.thermal)
@@ -228,12 +231,18 @@ class RigModel:
         state = _quasi_static(op, self.params, self._temperatures_c, heat_total_w)
         first, last = self._sample_index(start_ns), self._sample_index(end_ns)
         self._time_ns = end_ns
+        if not self.vibration:
+            return StepResult(state.snapshot, _NO_SAMPLES, _NO_SAMPLES, first, end_ns)
         if self._dynamics is not None:
             seat, disc = self._dynamics.step(op.radial_load_n, op.speed_rpm, op.interference_um,
                                              state.snapshot.clearance_um * 1e-6, first, last - first)
             return StepResult(state.snapshot, seat, disc, first, end_ns)
         force = self._excitation.force_n(first, last - first, state.excitation)
         return StepResult(state.snapshot, self._seat(force), self._disc(force), first, end_ns)
+
+
+_NO_SAMPLES = np.empty(0)
+_NO_SAMPLES.flags.writeable = False
 
 
 def _vibration_statistics(op: OperatingPoint, params: RigParameters, state: _QuasiStatic,

@@ -115,3 +115,14 @@ def test_prediction_is_fast():
     start = time.process_time()
     predict_steady(OP_5000)
     assert time.process_time() - start < 1.0
+
+
+def test_without_vibration_the_thermal_state_is_the_same_and_no_samples_come_out():
+    full, thermal = RigModel(), RigModel(vibration=False)
+    for _ in range(4):
+        a = full.step(OP_5000, 0.5)
+        b = thermal.step(OP_5000, 0.5)
+    assert b.seat_x_mps2.size == 0 and b.disc_y_mps2.size == 0
+    assert a.seat_x_mps2.size == 10000
+    assert b.snapshot == a.snapshot
+    assert thermal.time_ns == full.time_ns == 2_000_000_000
