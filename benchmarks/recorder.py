@@ -4,7 +4,9 @@
 
 For AccelBlocks of 100, 1 000 and 10 000 float32 samples, a publisher process pushes as fast as it
 can for PUBLISH_S seconds (reliable, depth 1000) to (a) a bare raw-subscription process
-(SingleThreadedExecutor, counts only) and (b) `tbm-rig record` on the same topic. Rates are
+(SingleThreadedExecutor, counts only: the issue's baseline), (a') the same subscriber draining its
+queue in each callback as the recorder does (the fastest take loop, to show the write cost alone)
+and (b) `tbm-rig record` on the same topic. Rates are
 messages received ÷ (last − first receive time); medians of REPEATS runs. Write overhead: the
 same CDR bytes through BagWriter.write vs mcap.Writer.add_message, in this process.
 """
@@ -58,8 +60,17 @@ from tbm_rig_ros.nodes import topics
 rclpy.init()
 node = rclpy.create_node("bench_subscriber")
 stamps = []
-node.create_subscription(AccelBlock, sys.argv[1], lambda data, info: stamps.append(time.monotonic()),
-                         topics.DATA_QOS, raw=True)
+holder = []
+
+def on_message(data, info):
+    stamps.append(time.monotonic())
+    if sys.argv[2] == "drain":   # take what else is queued, as the recorder does, but write nothing
+        sub = holder[0]
+        with sub.handle:
+            while len(stamps) and sub.handle.take_message(sub.msg_type, True) is not None:
+                stamps.append(time.monotonic())
+
+holder.append(node.create_subscription(AccelBlock, sys.argv[1], on_message, topics.DATA_QOS, raw=True))
 print("ready", flush=True)
 deadline = time.monotonic() + 60
 while time.monotonic() < deadline:
@@ -84,9 +95,11 @@ def _published(pub: subprocess.Popen) -> int:
     return int(out.split()[1])
 
 
-def bare_subscriber_rate(n: int, domain: int) -> tuple[float, int, int]:
+def bare_subscriber_rate(n: int, domain: int, mode: str = "executor") -> tuple[float, int, int]:
+    """mode "executor": one message per executor callback (a plain rclpy raw subscriber);
+    "drain": the callback also takes every queued message, like the recorder, writing nothing."""
     env = _env(domain)
-    sub = subprocess.Popen([sys.executable, "-c", SUBSCRIBER, TOPIC], env=env,
+    sub = subprocess.Popen([sys.executable, "-c", SUBSCRIBER, TOPIC, mode], env=env,
                            stdout=subprocess.PIPE, text=True)
     assert sub.stdout.readline().strip() == "ready"
     published = _published(_publish(n, env))
@@ -191,23 +204,29 @@ def main() -> int:
                "sizes": {}}
     with tempfile.TemporaryDirectory() as tmp:
         for n in SIZES:
-            bare, rec = [], []
-            for _ in range(REPEATS):
+            bare, drain, rec = [], [], []
+            for _ in range(REPEATS):   # interleaved, so that machine noise hits all three alike
                 domain = domain + 1 if domain < 230 else 150
                 bare.append(bare_subscriber_rate(n, domain))
                 domain = domain + 1 if domain < 230 else 150
+                drain.append(bare_subscriber_rate(n, domain, "drain"))
+                domain = domain + 1 if domain < 230 else 150
                 rec.append(recorder_rate(n, domain, Path(tmp)))
             bare_rate = statistics.median(r[0] for r in bare)
+            drain_rate = statistics.median(r[0] for r in drain)
             rec_rate = statistics.median(r[0] for r in rec)
             row = {"bare_subscriber_msg_per_s": round(bare_rate), "recorder_msg_per_s": round(rec_rate),
                    "ratio": round(rec_rate / bare_rate, 3),
+                   "draining_subscriber_msg_per_s": round(drain_rate),
+                   "ratio_to_draining_subscriber": round(rec_rate / drain_rate, 3),
                    "recorder_mb_per_s": round(rec_rate * 4 * n / 1e6, 1),
                    "bare_received_of_published": [f"{r[1]}/{r[2]}" for r in bare],
                    "recorded_of_published": [f"{r[1]}/{r[2]}" for r in rec],
                    "write": {k: round(v, 3) for k, v in write_overhead(n).items()}}
             results["sizes"][str(n)] = row
             print(f"{n:6d} samples: bare {bare_rate:8.0f} msg/s  recorder {rec_rate:8.0f} msg/s  "
-                  f"ratio {rec_rate / bare_rate:5.2f}  write {row['write']['bag_writer_us_per_msg']:.1f} "
+                  f"ratio {rec_rate / bare_rate:5.2f}  (draining bare {drain_rate:8.0f} msg/s, ratio "
+                  f"{rec_rate / drain_rate:5.2f})  write {row['write']['bag_writer_us_per_msg']:.1f} "
                   f"vs {row['write']['plain_mcap_us_per_msg']:.1f} µs/msg "
                   f"(×{row['write']['overhead_ratio']:.2f})", flush=True)
     results["wall_s"] = round(time.monotonic() - start, 1)

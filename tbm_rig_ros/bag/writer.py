@@ -32,10 +32,10 @@ from types import TracebackType
 from typing import BinaryIO, TypeVar
 
 from mcap.exceptions import McapError
-from mcap.writer import CompressionType, Writer
 from mcap.writer import __version__ as _MCAP_VERSION
 
 from . import _yaml
+from ._mcapwriter import LeanWriter
 from .errors import BagError
 from .metadata import (
     NO_MESSAGES_START_NS,
@@ -48,10 +48,9 @@ from .metadata import (
 from .qos import QosProfile, dump_qos_profiles
 from .schema import default_search_paths, message_definition, ros2_type_name, type_hash
 
-LIBRARY = f"tbm_rig_ros.bag (mcap-python {_MCAP_VERSION})"
+LIBRARY = f"tbm_rig_ros.bag (lean chunk writer, mcap-python {_MCAP_VERSION} records)"
 ROS_DISTRO = "jazzy"
-_COMPRESSION = {"none": CompressionType.NONE, "zstd": CompressionType.ZSTD,
-                "lz4": CompressionType.LZ4}
+_COMPRESSION = {"none": "", "zstd": "zstd", "lz4": "lz4"}
 _UINT32_LIMIT = 1 << 32
 _UINT64_LIMIT = 1 << 64
 _T = TypeVar("_T")
@@ -175,7 +174,7 @@ class BagWriter:
         with self._lock:
             return tuple(f.path for f in self._done_files) + (self.file_name,)
 
-    def _open_mcap(self) -> tuple[BinaryIO, Writer]:
+    def _open_mcap(self) -> tuple[BinaryIO, LeanWriter]:
         """Create the .mcap file ``self.file_name`` and start its writer (profile "ros2")."""
         chunk_size, compression = self._chunk_size, self._compression
         try:
@@ -183,8 +182,7 @@ class BagWriter:
         except OSError as exc:
             raise BagError(f"cannot create {self.path / self.file_name}: {exc}") from exc
         try:
-            writer = Writer(stream, chunk_size=chunk_size,
-                            compression=_COMPRESSION[compression])
+            writer = LeanWriter(stream, chunk_size=chunk_size, compression=_COMPRESSION[compression])
             writer.start(profile="ros2", library=LIBRARY)
         except (McapError, OSError) as exc:
             stream.close()

@@ -38,6 +38,9 @@ from tbm_rig_ros.nodes.qos import bag_qos_profiles
 from tbm_rig_ros.nodes.runtime import message_class, run_node
 
 
+DRAIN_MAX = 256  # messages taken per callback before timers and other topics get a turn
+
+
 def _check_regex(value: str) -> None:
     try:
         re.compile(value)
@@ -133,22 +136,36 @@ class RecorderNode(Node):
         self.counts[topic] = TopicCounts()
         qos = _subscription_qos(publishers, self.qos_overrides.get(topic))
         msg_type = message_class(type_name)
-        self.subscriptions_by_topic[topic] = self.create_subscription(
-            msg_type, topic, self._callback(topic), qos, raw=True)
+        taker: list = []  # the subscription, once it exists: the callback drains it
+        subscription = self.create_subscription(msg_type, topic, self._callback(topic, taker), qos, raw=True)
+        taker.append(subscription)
+        self.subscriptions_by_topic[topic] = subscription
         self.get_logger().info(f"subscribed {topic} [{type_name}] "
                                f"{qos.reliability.name.lower()}/{qos.durability.name.lower()}")
 
-    def _callback(self, topic: str):
+    def _callback(self, topic: str, taker: list):
+        """Write the message, then take and write what else is queued on the subscription (up to
+        DRAIN_MAX): one pass through the executor's wait set per burst instead of per message."""
         counts = self.counts[topic]
         writer = self.writer
         now_ns = self._now_ns()
 
-        def on_message(data: bytes, info: dict) -> None:
+        def write(data: bytes, info: dict) -> None:
             counts.received += 1
             sequence = info.get("publication_sequence_number")
             counts.on_sequence(sequence)
             writer.write(topic, data, now_ns(), info.get("source_timestamp"), sequence or 0)
             counts.written += 1
+
+        def on_message(data: bytes, info: dict) -> None:
+            write(data, info)
+            subscription = taker[0]
+            with subscription.handle:
+                for _ in range(DRAIN_MAX):
+                    taken = subscription.handle.take_message(subscription.msg_type, True)
+                    if taken is None:
+                        return
+                    write(*taken)
         return on_message
 
     def _now_ns(self):

@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 import pytest
+from mcap.reader import SeekingReader
 from mcap.writer import Writer
 
 from tbm_rig_ros import cli_bag
@@ -98,8 +99,10 @@ def damage(kind: str, file: Path) -> None:
         file.write_bytes(data[: len(data) // 2])
     elif kind == "zero-length":
         file.write_bytes(b"")
-    elif kind == "corrupt-chunk":
-        middle = len(data) // 3
+    elif kind == "corrupt-chunk":  # 16 bytes in the middle of the first chunk
+        with file.open("rb") as f:
+            chunk = SeekingReader(f).get_summary().chunk_indexes[0]
+        middle = chunk.chunk_start_offset + chunk.chunk_length // 2
         file.write_bytes(data[:middle] + b"\xde\xad\xbe\xef" * 4 + data[middle + 16:])
 
 

@@ -1,0 +1,209 @@
+"""A lean MCAP writer: the records mcap.writer.Writer writes, without copying message payloads.
+
+mcap's Writer copies every payload into a BytesIO chunk buffer, then the chunk into a record
+buffer, then into the file (≈ 70 µs per 40 kB message on this machine). Here a chunk is a list
+of byte strings: each message adds a 27-byte record head and a reference to its payload, the CRC
+is updated incrementally, and the chunk goes to the file with one `writelines`. Every other
+record (header, schema, channel, message index, metadata, statistics, chunk index, summary
+offsets, footer) is written with mcap's own record classes.
+
+Layout: Header; Schema and Channel records in the data section as they are registered (outside
+chunks, so a file cut short still declares them before their messages); Chunk + its
+MessageIndex records; Metadata; DataEnd; summary (schemas, channels, statistics, chunk indexes,
+metadata indexes, summary offsets); Footer.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+from collections import defaultdict
+from typing import BinaryIO
+
+from mcap.data_stream import RecordBuilder
+from mcap.opcode import Opcode
+from mcap.records import (
+    Channel,
+    ChunkIndex,
+    DataEnd,
+    Footer,
+    Header,
+    MessageIndex,
+    Metadata,
+    MetadataIndex,
+    Schema,
+    Statistics,
+    SummaryOffset,
+)
+
+MAGIC = b"\x89MCAP0\r\n"
+_MESSAGE_HEAD = struct.Struct("<BQHIQQ")   # opcode, length, channel, sequence, log, publish
+_MESSAGE_FIELDS = 2 + 4 + 8 + 8
+_CHUNK_HEAD = struct.Struct("<BQQQQI")     # opcode, length, start, end, uncompressed size, crc
+_FOOTER_PREFIX = struct.Struct("<BQQQ")
+
+
+def _compressor(compression: str):
+    if compression == "zstd":
+        import zstandard
+        return zstandard.ZstdCompressor().compress
+    if compression == "lz4":
+        import lz4.frame
+        return lz4.frame.compress
+    if compression:
+        raise ValueError(f"compression={compression!r}: allowed '', 'zstd', 'lz4'")
+    return None
+
+
+class _Chunk:
+    """The messages of the chunk being built: payload pieces, index and time range."""
+
+    def __init__(self) -> None:
+        self.pieces: list[bytes] = []
+        self.size = 0
+        self.crc = 0
+        self.start = 0
+        self.end = 0
+        self.indexes: dict[int, list[tuple[int, int]]] = {}
+
+    def add(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
+        head = _MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence,
+                                  log_time, publish_time)
+        if self.pieces:
+            self.start, self.end = min(self.start, log_time), max(self.end, log_time)
+        else:
+            self.start = self.end = log_time
+        self.indexes.setdefault(channel_id, []).append((log_time, self.size))
+        self.pieces += (head, data)
+        self.size += len(head) + len(data)
+        self.crc = zlib.crc32(data, zlib.crc32(head, self.crc))
+
+
+class LeanWriter:
+    """Drop-in for the part of mcap.writer.Writer that BagWriter uses (chunked, indexed)."""
+
+    def __init__(self, stream: BinaryIO, chunk_size: int = 1 << 20, compression: str = "") -> None:
+        self._stream = stream
+        self._chunk_size = chunk_size
+        self._compression = compression
+        self._compress = _compressor(compression)
+        self._chunk = _Chunk()
+        self._schemas: dict[int, Schema] = {}
+        self._channels: dict[int, Channel] = {}
+        self._chunk_indexes: list[ChunkIndex] = []
+        self._metadata_indexes: list[MetadataIndex] = []
+        self._stats = Statistics(message_count=0, schema_count=0, channel_count=0,
+                                 attachment_count=0, metadata_count=0, chunk_count=0,
+                                 message_start_time=0, message_end_time=0,
+                                 channel_message_counts=defaultdict(int))
+
+    def _write_record(self, record) -> int:
+        """Write one record at the end of the file; return its offset."""
+        builder = RecordBuilder()
+        record.write(builder)
+        offset = self._stream.tell()
+        self._stream.write(builder.end())
+        return offset
+
+    def start(self, profile: str = "", library: str = "") -> None:
+        self._stream.write(MAGIC)
+        self._write_record(Header(profile=profile, library=library))
+
+    def register_schema(self, name: str, encoding: str, data: bytes) -> int:
+        schema = Schema(id=len(self._schemas) + 1, name=name, encoding=encoding, data=data)
+        self._schemas[schema.id] = schema
+        self._stats.schema_count += 1
+        self._write_record(schema)
+        return schema.id
+
+    def register_channel(self, topic: str, message_encoding: str, schema_id: int,
+                         metadata: dict[str, str] | None = None) -> int:
+        channel = Channel(id=len(self._channels) + 1, topic=topic, message_encoding=message_encoding,
+                          schema_id=schema_id, metadata=dict(metadata or {}))
+        self._channels[channel.id] = channel
+        self._stats.channel_count += 1
+        self._write_record(channel)
+        return channel.id
+
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
+                    sequence: int = 0) -> None:
+        stats = self._stats
+        if stats.message_count == 0:
+            stats.message_start_time = stats.message_end_time = log_time
+        else:
+            stats.message_start_time = min(stats.message_start_time, log_time)
+            stats.message_end_time = max(stats.message_end_time, log_time)
+        stats.message_count += 1
+        stats.channel_message_counts[channel_id] += 1
+        self._chunk.add(channel_id, log_time, data, publish_time, sequence)
+        if self._chunk.size > self._chunk_size:
+            self._end_chunk()
+
+    def _end_chunk(self) -> None:
+        chunk, self._chunk = self._chunk, _Chunk()
+        if not chunk.pieces:
+            return
+        self._stats.chunk_count += 1
+        pieces = chunk.pieces
+        if self._compress is not None:
+            pieces = [self._compress(b"".join(pieces))]
+        records_size = sum(map(len, pieces))
+        name = self._compression.encode()
+        length = 8 + 8 + 8 + 4 + 4 + len(name) + 8 + records_size
+        start_offset = self._stream.tell()
+        self._stream.write(_CHUNK_HEAD.pack(Opcode.CHUNK, length, chunk.start, chunk.end, chunk.size,
+                                            chunk.crc) + struct.pack("<I", len(name)) + name
+                           + struct.pack("<Q", records_size))
+        self._stream.writelines(pieces)
+        index_start = self._stream.tell()
+        builder = RecordBuilder()
+        offsets = {}
+        for channel_id, records in chunk.indexes.items():
+            offsets[channel_id] = index_start + builder.count
+            MessageIndex(channel_id=channel_id, records=records).write(builder)
+        self._stream.write(builder.end())
+        self._chunk_indexes.append(ChunkIndex(
+            message_start_time=chunk.start, message_end_time=chunk.end, chunk_start_offset=start_offset,
+            chunk_length=index_start - start_offset, message_index_offsets=offsets,
+            message_index_length=self._stream.tell() - index_start, compression=self._compression,
+            compressed_size=records_size, uncompressed_size=chunk.size))
+
+    def flush(self) -> None:
+        """End the chunk being built and hand the file buffer to the OS."""
+        self._end_chunk()
+        self._stream.flush()
+
+    def add_metadata(self, name: str, data: dict[str, str]) -> None:
+        self._end_chunk()
+        offset = self._write_record(Metadata(name=name, metadata=data))
+        self._stats.metadata_count += 1
+        self._metadata_indexes.append(MetadataIndex(offset=offset, length=self._stream.tell() - offset,
+                                                    name=name))
+
+    def finish(self) -> None:
+        """Last chunk, DataEnd, summary and footer (the stream stays open)."""
+        self._end_chunk()
+        self._write_record(DataEnd(data_section_crc=0))
+        summary_start = self._stream.tell()
+        builder = RecordBuilder()
+        offsets = []
+        groups = ((Opcode.SCHEMA, self._schemas.values()), (Opcode.CHANNEL, self._channels.values()),
+                  (Opcode.STATISTICS, [self._stats]), (Opcode.CHUNK_INDEX, self._chunk_indexes),
+                  (Opcode.METADATA_INDEX, self._metadata_indexes))
+        for opcode, records in groups:
+            group_start = builder.count
+            for record in records:
+                record.write(builder)
+            if builder.count > group_start:
+                offsets.append(SummaryOffset(group_opcode=opcode, group_start=summary_start + group_start,
+                                             group_length=builder.count - group_start))
+        summary_offset_start = summary_start + builder.count
+        for offset in offsets:
+            offset.write(builder)
+        summary = builder.end()
+        crc = zlib.crc32(_FOOTER_PREFIX.pack(Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start),
+                         zlib.crc32(summary))
+        self._stream.write(summary)
+        self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
+                                  summary_crc=crc))
+        self._stream.write(MAGIC)
