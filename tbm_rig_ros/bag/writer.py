@@ -15,7 +15,8 @@ again in the new file and metadata.yaml lists every file with its own times and 
 
 Crash safety: the MCAP writer is flushed (chunk ended, file buffer written to the OS) after
 each topic's first message and whenever ``flush_period_ns`` of log time has passed since
-the last flush, and metadata.yaml is rewritten (atomically) at each flush. A SIGKILL thus
+the last flush, and metadata.yaml is rewritten (atomically) at a flush at most once per
+METADATA_PERIOD_S of wall time (always by an explicit flush() and at close). A SIGKILL thus
 loses at most the messages of the last flush period; ``BagReader(dir, recover=True)``
 reads the rest. There is no destructor magic: call :meth:`BagWriter.close` (or use
 ``with``), which writes the summary section and the final metadata.yaml.
@@ -24,6 +25,7 @@ reads the rest. There is no destructor magic: call :meth:`BagWriter.close` (or u
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -51,6 +53,7 @@ from .schema import default_search_paths, message_definition, ros2_type_name, ty
 LIBRARY = f"tbm_rig_ros.bag (lean chunk writer, mcap-python {_MCAP_VERSION} records)"
 ROS_DISTRO = "jazzy"
 _COMPRESSION = {"none": "", "zstd": "zstd", "lz4": "lz4"}
+METADATA_PERIOD_S = 1.0  # wall time between metadata.yaml refreshes by automatic flushes
 _UINT32_LIMIT = 1 << 32
 _UINT64_LIMIT = 1 << 64
 _T = TypeVar("_T")
@@ -162,6 +165,7 @@ class BagWriter:
         self._start_ns: int | None = None
         self._end_ns = 0
         self._last_flush_ns: int | None = None
+        self._last_metadata_s = time.monotonic()
         self._closed = False
         _prepare_directory(self.path)
         self.file_name = f"{self.path.name}_0.mcap"
@@ -274,7 +278,7 @@ class BagWriter:
             self._end_ns = max(self._end_ns, log_time_ns)
             first_in_file = self._file.add(topic, log_time_ns)
             if first_in_file or self._flush_due():
-                self._flush_locked()
+                self._flush_locked(metadata=first_in_file or self._metadata_due())
 
     def _split_due(self, log_time_ns: int) -> bool:
         """rosbag2's should_split_bagfile, checked before writing a message at ``log_time_ns``.
@@ -322,11 +326,20 @@ class BagWriter:
             self._check_open()
             self._flush_locked()
 
-    def _flush_locked(self) -> None:
-        """:meth:`flush` with the lock held."""
+    def _flush_locked(self, metadata: bool = True) -> None:
+        """:meth:`flush` with the lock held; metadata.yaml only if ``metadata``."""
         self._mcap_call(self._mcap.flush)
         self._last_flush_ns = self._end_ns
-        write_metadata(self.path, self._metadata())
+        if metadata:
+            write_metadata(self.path, self._metadata())
+            self._last_metadata_s = time.monotonic()
+
+    def _metadata_due(self) -> bool:
+        """Automatic flushes refresh metadata.yaml at most every METADATA_PERIOD_S of wall time:
+        in a sim-time run at 400× the flush period of log time passes at every message, and a
+        metadata rewrite (≈ 3–7 ms) per message would stall the recorder. After a crash
+        `recover` rebuilds metadata.yaml from the MCAP data anyway."""
+        return time.monotonic() - self._last_metadata_s >= METADATA_PERIOD_S
 
     def _mcap_call(self, function: Callable[..., _T], *args: object) -> _T:
         """Call an mcap Writer method, turning its failures into BagError."""

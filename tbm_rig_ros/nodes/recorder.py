@@ -20,14 +20,17 @@ topics and clean shutdown both failed with it.
 from __future__ import annotations
 
 import re
+import struct
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rosgraph_msgs.msg import Clock
 from rclpy.clock import Clock as RclClock
 from rclpy.clock_type import ClockType
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from tbm_rig_ros import record_selection as sel
@@ -112,6 +115,8 @@ class RecorderNode(Node):
                                 **_writer_options(p))
         self.counts: dict[str, TopicCounts] = {}
         self.subscriptions_by_topic = {}
+        self.sim_time = self._own_sim_time()
+        self.rig_now_ns = 0
         wall = RclClock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(p["discovery_period_sec"], self._discover, clock=wall)
         self.diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, topics.STATUS_QOS)
@@ -150,7 +155,11 @@ class RecorderNode(Node):
         writer = self.writer
         now_ns = self._now_ns()
 
+        is_clock = topic == topics.CLOCK and self.sim_time
+
         def write(data: bytes, info: dict) -> None:
+            if is_clock:
+                self.rig_now_ns = clock_ns(data)
             counts.received += 1
             sequence = info.get("publication_sequence_number")
             counts.on_sequence(sequence)
@@ -168,11 +177,24 @@ class RecorderNode(Node):
                     write(*taken)
         return on_message
 
+    def _own_sim_time(self) -> bool:
+        """In sim time the recorder keeps its own rig clock from the raw /clock messages and turns
+        rclpy's time source off: with that second /clock reader in the same participant, the raw
+        /clock subscription lost messages (153 of 5672 at ≈ 450 /clock per second)."""
+        if not self.get_parameter("use_sim_time").value:
+            return False
+        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
+        if not self.selection.selected(topics.CLOCK):
+            self.create_subscription(Clock, topics.CLOCK, self._on_clock_only, topics.CLOCK_QOS, raw=True)
+        return True
+
+    def _on_clock_only(self, data: bytes, info: dict) -> None:
+        self.rig_now_ns = clock_ns(data)
+
     def _now_ns(self):
-        """Receive-time source: the ROS clock in sim time, else the (cheaper) system clock."""
-        if self.get_parameter("use_sim_time").value:
-            clock = self.get_clock()
-            return lambda: clock.now().nanoseconds
+        """Receive-time source: the rig clock (last /clock) in sim time, else the system clock."""
+        if self.sim_time:
+            return lambda: self.rig_now_ns
         return time.time_ns
 
     def _publish_diagnostics(self) -> None:
@@ -203,6 +225,12 @@ class RecorderNode(Node):
         self.writer.close()
         # the ROS context may already be shut down (SIGINT): print rather than log to /rosout
         print(f"bag closed: {self.output}\n{self.summary()}", flush=True)
+
+
+def clock_ns(data: bytes) -> int:
+    """Rig time (ns) of a serialized rosgraph_msgs/Clock: CDR header, int32 sec, uint32 nanosec."""
+    sec, nanosec = struct.unpack_from("<iI" if data[1] & 1 else ">iI", data, 4)
+    return sec * 1_000_000_000 + nanosec
 
 
 def _subscription_qos(publishers, override: sel.QosOverride | None = None) -> QoSProfile:

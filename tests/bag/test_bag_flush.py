@@ -11,6 +11,7 @@ from mcap.records import Message
 from mcap.stream_reader import StreamReader
 
 from tbm_rig_ros.bag import BagReader, BagWriter, QosProfile, read_metadata
+from tbm_rig_ros.bag import writer as bag_writer
 
 S = 1_000_000_000
 MS = 1_000_000
@@ -78,13 +79,29 @@ def test_stream_reader_recovers_all_but_the_last_flush_period(live):
         assert len(recovered) >= len(written) - 12  # at most one period (10 + 2 messages)
 
 
-def test_metadata_yaml_matches_what_is_flushed(live):
+def test_metadata_yaml_never_claims_more_than_is_flushed(live):
+    """Automatic flushes refresh metadata.yaml at most once per METADATA_PERIOD_S of wall time:
+    it may lag the MCAP data, never lead it."""
     writer, written = live
     recovered = stream_messages(snapshot(writer))
     meta = read_metadata(writer.path)
-    assert meta.message_count == len(recovered)
-    assert meta.end_time_ns == recovered[-1].log_time
+    assert 1 <= meta.message_count <= len(recovered)
     assert {t.name for t in meta.topics} == {"/rig/temp", "/clock"}
+
+
+def test_metadata_yaml_matches_what_is_flushed_when_refreshed_at_every_flush(
+        tmp_path, fake_temperature_cdr, monkeypatch):
+    monkeypatch.setattr(bag_writer, "METADATA_PERIOD_S", 0.0)
+    with BagWriter(tmp_path / "b", flush_period_ns=PERIOD) as writer:
+        writer.add_topic("/rig/temp", "sensor_msgs/msg/Temperature", [QosProfile()])
+        for i in range(124):
+            writer.write("/rig/temp", fake_temperature_cdr(float(i)), T0 + i * 10 * MS, sequence=i)
+        recovered = stream_messages(snapshot(writer))
+        meta = read_metadata(writer.path)
+        assert meta.message_count == len(recovered) < 124
+        assert meta.end_time_ns == recovered[-1].log_time
+        writer.flush()
+        assert read_metadata(writer.path).message_count == 124
 
 
 def test_bag_reader_recover_reads_the_open_bag(live, tmp_path):
