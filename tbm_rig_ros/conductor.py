@@ -87,8 +87,7 @@ class Conductor:
     # --- the experiment ---------------------------------------------------------------------
     def run_program(self, program: Program) -> str:
         import yaml
-        text = yaml.safe_dump({"name": program.name, "interference_um": program.interference_um,
-                               "steps": [vars(s) for s in program.steps]})
+        text = yaml.safe_dump(program.as_dict())
         reply = self.call(self.run_client, RunProgram.Request(program_yaml=text))
         if not reply.accepted:
             raise ConductorError(reply.message)

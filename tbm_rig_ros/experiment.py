@@ -42,14 +42,37 @@ def default_domain_id() -> int:
     return int(os.environ.get("ROS_DOMAIN_ID", 100 + os.getpid() % 100))
 
 
+SENSOR_MODULES = {"tbm_rig_ros.nodes.dh5980": "accel", "tbm_rig_ros.nodes.thermo": "temperature"}
+THERMAL_ONLY_STEP_S = 1.0  # simulator step when no accelerometer is read (thermal model only)
+
+
 def prepare_graph(graph: GraphSpec, bag_path: Path, program: Program, profile: Profile) -> GraphSpec:
     """Recorder output and custom data (what the analyser needs to replay the model), the
-    simulator held until the conductor releases it, flat out, with the chosen model profile."""
+    simulator held until the conductor releases it, flat out, with the chosen model profile, and
+    only the sensors the program reads."""
+    graph = select_sensors(graph, program.sensors)
     vibration = graph.node("bearing_sim").parameters.get("vibration_model", "dynamics")
     custom = [f"program={program.name}", f"model_profile={profile.value}", f"vibration_model={vibration}"]
     graph = graph.with_parameters("recorder", {"output": str(bag_path), "custom_data": custom})
     return graph.with_parameters("bearing_sim", {"autostart": False, "real_time_factor": 0.0,
                                                  "profile": profile.value, **_start_gate(graph)})
+
+
+def select_sensors(graph: GraphSpec, sensors: tuple[str, ...]) -> GraphSpec:
+    """Leave out the sensor nodes not in `sensors` and stop recording their topics. With no
+    accelerometer left the simulator runs its thermal model only, in steps of
+    THERMAL_ONLY_STEP_S, and the true vibration is not recorded either (every sample of an
+    active sensor is still recorded)."""
+    absent = [n for n in graph.nodes if n.module in SENSOR_MODULES and n.name not in sensors]
+    graph = graph.without([n.name for n in absent])
+    dropped = {f"/rig/sensors/{n.name}/{SENSOR_MODULES[n.module]}" for n in absent}
+    if not any(n.module == "tbm_rig_ros.nodes.dh5980" for n in graph.nodes):
+        dropped.add("/rig/bearing/vibration")
+        graph = graph.with_parameters("bearing_sim", {"vibration": False, "step_sec": THERMAL_ONLY_STEP_S})
+    if not dropped or "recorder" not in graph.node_names:
+        return graph
+    topics = [t for t in graph.node("recorder").parameters.get("topics", []) if t not in dropped]
+    return graph.with_parameters("recorder", {"topics": topics})
 
 
 def _start_gate(graph: GraphSpec) -> dict[str, int]:

@@ -24,6 +24,7 @@ from tbm_rig_ros.nodes import topics
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
 
+
 def _check_vibration_model(value: str) -> None:
     if value not in ("dynamics", "excitation"):
         raise ValueError(f"vibration_model={value!r} refused: allowed 'dynamics' or 'excitation'")
@@ -52,6 +53,8 @@ SPECS = [
     ParamSpec("vibration_model", "dynamics", "acceleration from the nonlinear bearing model's fast "
               "solver (dynamics) or from the chipping force on the modes directly (excitation)",
               check=_check_vibration_model, read_only=True),
+    ParamSpec("vibration", True, "compute and publish /rig/bearing/vibration; false for thermal-only "
+              "runs (hours of rig time with no accelerometer, e.g. the temperature test)", read_only=True),
     ParamSpec("profile", "physical", "model profile: physical (standard physics) or paper (calibrated "
               "on the paper's values, see scripts/fit_paper_profile.py)", check=_check_profile, read_only=True),
     ParamSpec("initial_temperature_c", 20.0, "temperature of every part at start (°C)", -20.0, 60.0),
@@ -69,7 +72,7 @@ class BearingSimNode(Node):
         base = RigParameters(sample_rate_hz=p["sample_rate_hz"], seed=p["seed"])
         self.model = RigModel(profile_parameters(p["profile"], base),
                               initial_temperature_c=p["initial_temperature_c"],
-                              dynamics=p["vibration_model"] == "dynamics")
+                              dynamics=p["vibration_model"] == "dynamics", vibration=p["vibration"])
         self.offset_ns = 0 if p["publish_clock"] else time.time_ns()
         self.plc: PlcState | None = None
         self.running = False
@@ -77,7 +80,9 @@ class BearingSimNode(Node):
         self.sequence = 0
         self._reset_wait()
         self.pace_origin: tuple[float, int] | None = None
-        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
+        # no /clock publisher at all in wall-clock (HIL) runs: an empty /clock would be recorded
+        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS) \
+            if p["publish_clock"] else None
         self.state_pub = self.create_publisher(BearingState, topics.BEARING_STATE, topics.DATA_QOS)
         self.vib_pub = self.create_publisher(VibrationBlock, topics.VIBRATION, topics.DATA_QOS)
         self.create_subscription(PlcState, topics.PLC_STATE, self._on_plc, topics.DATA_QOS)
@@ -177,7 +182,8 @@ class BearingSimNode(Node):
         start_ns = self.now_ns
         result = self.model.step(self._operating_point(), self.step_ns * 1e-9)
         self.sequence += 1
-        self.vib_pub.publish(self._vibration(start_ns, result))
+        if self.model.vibration:
+            self.vib_pub.publish(self._vibration(start_ns, result))
         self.state_pub.publish(self._state(result.snapshot))
         self._publish_clock()
         self._reset_wait()
@@ -194,7 +200,7 @@ class BearingSimNode(Node):
         return OperatingPoint(self.plc.thrust_n, self.plc.speed_rpm, self.plc.interference_um, ambient)
 
     def _publish_clock(self) -> None:
-        if self.params["publish_clock"]:
+        if self.clock_pub is not None:
             msg = Clock()
             ns_to_stamp(self.now_ns, msg.clock)
             self.clock_pub.publish(msg)

@@ -156,6 +156,7 @@ class PlcLogic:
         self._check_interlocks(body_temperature_c)
         self._advance_program(stamp_ns)
         self._ramp(self._targets(), dt_s)
+        self._set_up_interference()
         if self.mode == Mode.STOPPING and self.thrust_n == 0.0 and self.speed_rpm == 0.0:
             self.mode, self.status = Mode.IDLE, "idle"
         return self._snapshot(stamp_ns)
@@ -168,6 +169,14 @@ class PlcLogic:
                         f"{self.limits.body_temperature_max_c:g} °C")
         elif self.limits.thrust_pressure_mpa(self.thrust_n) > self.limits.thrust_pressure_max_mpa:
             self._fault("thrust pressure above limit")
+
+    def _set_up_interference(self) -> None:
+        """A set-up step installs its fit once the cutter has stopped and is unloaded."""
+        run = self._run
+        step = run.program.steps[run.step] if run is not None else None
+        if step is not None and step.interference_um is not None and self.thrust_n == 0.0 \
+                and self.speed_rpm == 0.0:
+            self.interference_um = step.interference_um
 
     def _fault(self, reason: str) -> None:
         self._run = None

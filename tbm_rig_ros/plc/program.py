@@ -4,19 +4,27 @@ Format::
 
     name: vibration-30um
     interference_um: 30        # bearing fit installed for this program (optional)
+    sensors: [dh5980_x, dh5980_y, thermo_body]   # sensor nodes the program reads (optional: all)
     steps:
       - name: load             # optional
         thrust_n: 5000         # cutter load set-point, 0 or 2000–8000 N
         speed_rpm: 20          # 0 or 10–40 rpm
         clamp_mpa: 10          # optional, default 10 MPa, 0–13 MPa
         duration_s: 120        # rig time the step lasts, > 0
+      - name: set-up-35um      # an interference set-up step: cutter stopped and unloaded
+        thrust_n: 0
+        speed_rpm: 0
+        interference_um: 35    # the fit installed once thrust and speed are 0
+        duration_s: 60
 
 Every step is checked before the program is accepted; an error names the step and the field.
+`sensors` is for the experiment runner: a sensor the program does not list is left out of the
+graph (the paper's temperature test read no accelerometer).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -25,8 +33,9 @@ import yaml
 from tbm_rig_ros.plc.errors import PlcInputError
 from tbm_rig_ros.plc.limits import RigLimits
 
-_STEP_KEYS = {"name", "thrust_n", "speed_rpm", "clamp_mpa", "duration_s"}
-_PROGRAM_KEYS = {"name", "interference_um", "steps", "description"}
+_STEP_KEYS = {"name", "thrust_n", "speed_rpm", "clamp_mpa", "duration_s", "interference_um"}
+_PROGRAM_KEYS = {"name", "interference_um", "steps", "description", "sensors"}
+SENSOR_NODES = ("dh5980_x", "dh5980_y", "thermo_body")
 DEFAULT_CLAMP_MPA = 10.0
 MAX_STEP_DURATION_S = 48 * 3600.0
 
@@ -38,6 +47,7 @@ class ProgramStep:
     speed_rpm: float
     clamp_mpa: float
     duration_s: float
+    interference_um: float | None = None   # set-up step: install this fit (unloaded, stopped)
 
     @property
     def duration_ns(self) -> int:
@@ -49,10 +59,28 @@ class Program:
     name: str
     steps: tuple[ProgramStep, ...]
     interference_um: float | None = None
+    sensors: tuple[str, ...] = SENSOR_NODES
 
     @property
     def duration_s(self) -> float:
         return sum(step.duration_s for step in self.steps)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The program as `parse_program` reads it (for the PLC's run_program service)."""
+        steps = [{k: v for k, v in vars(step).items() if v is not None} for step in self.steps]
+        head = {"name": self.name, "sensors": list(self.sensors), "steps": steps}
+        return head if self.interference_um is None else {**head, "interference_um": self.interference_um}
+
+
+def scale_program(program: Program, factor: float, min_duration_s: float = 60.0) -> Program:
+    """A shorter (factor < 1) run of the same protocol: steps of at least `min_duration_s` (holds,
+    cooling) last `factor` times as long, but no less than `min_duration_s`; ramps and set-ups
+    keep their length."""
+    if not 0.0 < factor <= 1.0:
+        raise PlcInputError(f"duration scale factor={factor:g} refused: allowed 0 < factor ≤ 1")
+    steps = tuple(replace(step, duration_s=max(min_duration_s, step.duration_s * factor))
+                  if step.duration_s >= min_duration_s else step for step in program.steps)
+    return replace(program, steps=steps)
 
 
 def load_program(path: str | Path, limits: RigLimits = RigLimits()) -> Program:
@@ -74,7 +102,17 @@ def parse_program(text_or_dict: str | dict[str, Any], limits: RigLimits = RigLim
         interference = limits.check_interference("program.interference_um",
                                                  _number("program", "interference_um", interference))
     steps = tuple(_parse_step(i, s, limits) for i, s in enumerate(steps_raw))
-    return Program(name=str(raw.get("name", "unnamed")), steps=steps, interference_um=interference)
+    return Program(name=str(raw.get("name", "unnamed")), steps=steps, interference_um=interference,
+                   sensors=_sensors(raw.get("sensors", list(SENSOR_NODES))))
+
+
+def _sensors(value: Any) -> tuple[str, ...]:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise PlcInputError(f"program: sensors={value!r} must be a list of names from {list(SENSOR_NODES)}")
+    unknown = [v for v in value if v not in SENSOR_NODES]
+    if unknown:
+        raise PlcInputError(f"program: sensors {unknown} unknown; allowed {list(SENSOR_NODES)}")
+    return tuple(value)
 
 
 def _as_mapping(text_or_dict: str | dict[str, Any]) -> dict[str, Any]:
@@ -117,7 +155,15 @@ def _parse_step(index: int, raw: Any, limits: RigLimits) -> ProgramStep:
     if thrust > 0.0 and clamp < limits.clamp_pressure_for_thrust_mpa:
         raise PlcInputError(f"{where}: thrust_n={thrust:g} N needs clamp_mpa ≥ "
                             f"{limits.clamp_pressure_for_thrust_mpa:g} MPa, got {clamp:g}")
-    return ProgramStep(str(raw.get("name", f"step{index}")), thrust, speed, clamp, duration)
+    interference = raw.get("interference_um")
+    if interference is not None:
+        interference = limits.check_interference(f"{where}: interference_um",
+                                                 _number(where, "interference_um", interference))
+        if thrust or speed:
+            raise PlcInputError(f"{where}: interference_um set-up needs the cutter stopped and "
+                                f"unloaded (thrust_n=0, speed_rpm=0), got thrust_n={thrust:g}, "
+                                f"speed_rpm={speed:g}")
+    return ProgramStep(str(raw.get("name", f"step{index}")), thrust, speed, clamp, duration, interference)
 
 
 def _number(where: str, field: str, value: Any) -> float:

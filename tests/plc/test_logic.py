@@ -90,3 +90,17 @@ def test_interference_cannot_change_under_load():
 def test_bad_setpoints_raise(kwargs, fragment):
     with pytest.raises(PlcInputError, match=fragment):
         PlcLogic().set_setpoints(**kwargs)
+
+
+def test_set_up_step_installs_the_fit_only_once_the_cutter_is_stopped_and_unloaded():
+    logic = PlcLogic(interference_um=25.0)
+    logic.run_program(parse_program({"steps": [
+        {"name": "load", "thrust_n": 5000, "speed_rpm": 20, "duration_s": 20},
+        {"name": "set-up", "thrust_n": 0, "speed_rpm": 0, "interference_um": 35, "duration_s": 30}]}))
+    snap = run(logic, 19.9)
+    assert snap.thrust_n == 5000.0 and snap.interference_um == 25.0
+    # thrust ramps down at 1000 N/s (5 s), then speed at 10 rpm/s (2 s): still 25 µm at 26 s
+    snap = run(logic, 26.0, start_s=20.0)
+    assert snap.speed_rpm > 0.0 and snap.interference_um == 25.0
+    snap = run(logic, 28.0, start_s=26.1)
+    assert snap.thrust_n == 0.0 and snap.speed_rpm == 0.0 and snap.interference_um == 35.0

@@ -1,6 +1,7 @@
 import pytest
 
 from tbm_rig_ros.plc import PlcInputError, parse_program
+from tbm_rig_ros.plc.program import scale_program
 
 GOOD = """
 name: t
@@ -53,3 +54,45 @@ def test_error_names_the_failing_step_index():
 def test_bad_program_is_refused(text, fragment):
     with pytest.raises(PlcInputError, match=fragment):
         parse_program(text)
+
+
+SETUP = """
+name: setup
+interference_um: 25
+sensors: [thermo_body]
+steps:
+  - {name: load, thrust_n: 5000, speed_rpm: 20, duration_s: 30}
+  - {name: set-up-35um, thrust_n: 0, speed_rpm: 0, interference_um: 35, duration_s: 60}
+  - {name: cool, thrust_n: 0, speed_rpm: 0, duration_s: 7200}
+"""
+
+
+def test_set_up_step_and_sensors_are_parsed_and_survive_as_dict():
+    program = parse_program(SETUP)
+    assert program.steps[1].interference_um == 35.0
+    assert program.steps[0].interference_um is None
+    assert program.sensors == ("thermo_body",)
+    assert parse_program(program.as_dict()) == program
+
+
+def test_interference_set_up_needs_the_cutter_stopped_and_unloaded():
+    bad = SETUP.replace("{name: set-up-35um, thrust_n: 0, speed_rpm: 0", "{name: set-up-35um, thrust_n: 0, speed_rpm: 20")
+    with pytest.raises(PlcInputError, match=r"step 1 \(set-up-35um\): interference_um set-up needs .*speed_rpm=20"):
+        parse_program(bad)
+
+
+def test_set_up_interference_out_of_range_names_step_field_and_range():
+    with pytest.raises(PlcInputError, match=r"step 1 \(set-up-35um\): interference_um=99 µm refused: allowed -50–60 µm"):
+        parse_program(SETUP.replace("interference_um: 35", "interference_um: 99"))
+
+
+def test_unknown_sensor_is_refused_with_the_allowed_names():
+    with pytest.raises(PlcInputError, match=r"sensors \['dh5980_z'\] unknown; allowed \['dh5980_x', 'dh5980_y', 'thermo_body'\]"):
+        parse_program(SETUP.replace("[thermo_body]", "[dh5980_z]"))
+
+
+def test_scale_program_shortens_holds_and_cooling_but_not_short_steps():
+    scaled = scale_program(parse_program(SETUP), 0.1)
+    assert [s.duration_s for s in scaled.steps] == [30.0, 60.0, 720.0]
+    with pytest.raises(PlcInputError, match="factor=0 refused"):
+        scale_program(parse_program(SETUP), 0.0)
