@@ -23,7 +23,10 @@ def _parser() -> argparse.ArgumentParser:
     up = sub.add_parser("up", help="start the rig's node graph (Ctrl-C stops it)")
     up.add_argument("graph", nargs="?", type=Path, help="graph YAML (default: the packaged rig)")
     up.add_argument("--without", action="append", default=[], metavar="NODE",
-                    help="leave a node out (a real device takes its place)")
+                    help="leave a node out: a real device publishes its topics instead, and the "
+                         "graph runs on the wall clock (repeatable)")
+    up.add_argument("--wall-clock", action="store_true",
+                    help="run on the wall clock (HIL pacing) even with no node left out")
     up.set_defaults(func=_cmd_up)
     exp = sub.add_parser("experiment", help="run a PLC program through the graph, record, analyse")
     exp.add_argument("--out", type=Path, default=Path("runs/default"), help="output directory")
@@ -33,9 +36,13 @@ def _parser() -> argparse.ArgumentParser:
     exp.add_argument("--profile", choices=["physical", "paper"], default="physical",
                      help="model profile of the simulator (and of the analysis)")
     exp.set_defaults(func=_cmd_experiment)
-    ana = sub.add_parser("analyse", help="measured vs model table from a bag (no ROS needed)")
-    ana.add_argument("bag", type=Path)
-    ana.add_argument("--out", type=Path, help="also write analysis.txt and analysis.csv here")
+    ana = sub.add_parser("analyse", help="measured vs model table from a bag, or the paper report from "
+                                          "several (no ROS needed)")
+    ana.add_argument("bag", type=Path, nargs="+")
+    ana.add_argument("--out", type=Path, help="one bag: also write analysis.txt and analysis.csv here; "
+                                              "paper report: its directory (default runs/paper_report)")
+    ana.add_argument("--report", action="store_true",
+                     help="the paper report (report.html, tables/, figures/) even for one bag")
     ana.set_defaults(func=_cmd_analyse)
     mod = sub.add_parser("model", help="the model's analogues of the paper's Figs 5–7, 9–11 and Section 2.1")
     mod.add_argument("--out", type=Path, default=Path("runs/model"), help="CSV and PNG output directory")
@@ -54,12 +61,16 @@ def _parser() -> argparse.ArgumentParser:
 
 def _cmd_up(args) -> int:
     from tbm_rig_ros.experiment import DEFAULT_GRAPH
-    from tbm_rig_ros.launch import GraphError, load_graph, run_graph
+    from tbm_rig_ros.launch import GraphError, hardware_in_the_loop, load_graph, run_graph
     try:
-        graph = load_graph(args.graph or DEFAULT_GRAPH).without(args.without)
-    except GraphError as exc:
+        graph = load_graph(args.graph or DEFAULT_GRAPH)
+        hil = hardware_in_the_loop(graph, args.without) if args.without or args.wall_clock else None
+    except (GraphError, OSError) as exc:
         print(f"tbm-rig up: {exc}", file=sys.stderr)
         return 2
+    if hil is not None:
+        print("\n".join(f"[up] {line}" for line in hil.describe()), flush=True)
+        graph = hil.graph
     return run_graph(graph)
 
 
@@ -111,7 +122,25 @@ def _cmd_dynamics(args) -> int:
 
 
 def _cmd_analyse(args) -> int:
-    return _analyse(args.bag, args.out)
+    if len(args.bag) > 1 or args.report:
+        return _paper_report(args.bag, args.out or Path("runs/paper_report"))
+    return _analyse(args.bag[0], args.out)
+
+
+def _paper_report(bags: list[Path], out: Path) -> int:
+    from tbm_rig_ros.analysis import AnalysisError
+    from tbm_rig_ros.analysis.paper_report import build_paper_report
+    from tbm_rig_ros.analysis.paper_rows import text_table
+    try:
+        report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True))
+    except AnalysisError as exc:
+        print(f"tbm-rig analyse: {exc}", file=sys.stderr)
+        return 1
+    print(text_table([r for r in report.rows if r.section != "data"]))
+    for line in report.findings + report.not_compared:
+        print(f"[analyse] {line}")
+    print(f"[analyse] wrote {len(report.paths)} files; report: {out / 'report.html'}")
+    return 0
 
 
 def _analyse(bag: Path, out: Path | None) -> int:

@@ -12,6 +12,12 @@
 | `plots`    | PNG figures and their CSV (matplotlib imported only when drawing)      |
 | `compare`  | measured vs model rows for the recorded operating point                |
 | `report`   | the table as text and CSV                                              |
+| `holds`    | every hold of a PLC history (thrust and speed at non-zero set-points)  |
+| `replay`   | the recorded PLC history through `RigModel`, with variants (no interference, no thermal fit change) |
+| `hold_signals` | one hold's acceleration, measured and model, filtered alike; order bases (`OrderBase`) |
+| `paper_rows` | `PaperRow`: measured, model, paper, errors the paper's way and the usual way |
+| `paper_thermal_test`, `paper_vibration_test`, `paper_stability_test` | Figs 9/10/15/16, 13/17, 12 from bags |
+| `paper_report`, `paper_report_files` | `build_paper_report`: several bags → CSV, PNG, one self-contained HTML |
 """
 
 from tbm_rig_ros.analysis.compare import Analysis, Row, analyse_bag, analyse_run

@@ -20,7 +20,13 @@ PLC = "tbm_rig_msgs/msg/PlcState"
 BEARING = "tbm_rig_msgs/msg/BearingState"
 ACCEL = "tbm_rig_msgs/msg/AccelBlock"
 TEMPERATURE = "sensor_msgs/msg/Temperature"
-PLC_FIELDS = ("thrust_n", "speed_rpm", "interference_um", "thrust_setpoint_n", "mode")
+PLC_FIELDS = ("thrust_n", "speed_rpm", "interference_um", "thrust_setpoint_n", "mode",
+              "speed_setpoint_rpm", "program_step")
+DECODED = (PLC, BEARING, ACCEL, TEMPERATURE)
+"""Types the analyser reads; other topics (/clock, the simulator's true vibration) are counted from
+their MCAP records without being deserialised (the bulk of a long bag's bytes)."""
+GRID_GAP_FACTOR = 1.5
+"""An interval longer than this many times a topic's median interval is a time-grid gap."""
 BEARING_FIELDS = ("radial_load_n", "speed_rpm", "interference_um", "body_temperature_c",
                   "roller_temperature_c", "radial_stiffness_n_per_m", "clearance_um")
 
@@ -33,6 +39,9 @@ class TopicStats:
     sequence_gaps: int       # messages missing by the publisher's sequence numbers
     first_sequence: int | None
     last_sequence: int | None
+    grid_period_ns: int | None = None   # median interval between stamps (header, else log time)
+    grid_gaps: int = 0                  # intervals longer than GRID_GAP_FACTOR × the median
+    grid_missing: int = 0               # messages those intervals leave out, on the median grid
 
 
 @dataclass(frozen=True)
@@ -69,6 +78,7 @@ class RecordedRun:
     accel: dict[str, AccelSeries] = field(default_factory=dict)
     temperature: dict[str, Series] = field(default_factory=dict)
     custom_data: dict[str, str] = field(default_factory=dict)
+    program_names: tuple[str, ...] = ()   # distinct non-empty PlcState.program_name, in order
 
 
 def load_run(path: Path) -> RecordedRun:
@@ -86,19 +96,22 @@ def _load(reader: BagReader, path: Path) -> RecordedRun:
     decoded: dict[str, list] = {t: [] for t in types}
     sequences: dict[str, list[int]] = {t: [] for t in types}
     for raw in reader.messages():
-        decoded[raw.topic].append(store.deserialize_cdr(raw.data, types[raw.topic]))
+        if types[raw.topic] in DECODED:
+            decoded[raw.topic].append(store.deserialize_cdr(raw.data, types[raw.topic]))
         sequences[raw.topic].append(raw.sequence)
     stats = {t: _stats(t, types[t], decoded[t], sequences[t]) for t in types}
     by_type = lambda wanted: [t for t in types if types[t] == wanted and decoded[t]]  # noqa: E731
-    plc = _series(decoded[by_type(PLC)[0]], PLC_FIELDS) if by_type(PLC) else None
+    plc_msgs = decoded[by_type(PLC)[0]] if by_type(PLC) else []
+    plc = _series(plc_msgs, PLC_FIELDS) if plc_msgs else None
     bearing = _series(decoded[by_type(BEARING)[0]], BEARING_FIELDS) if by_type(BEARING) else None
     accel = {t: _accel(t, decoded[t]) for t in by_type(ACCEL)}
     temperature = {t: _series(decoded[t], ("temperature",)) for t in by_type(TEMPERATURE)}
     if plc is None and not accel and not temperature:
         raise AnalysisError(f"bag {path} holds no rig topics (PlcState, AccelBlock, Temperature); "
                             f"it has {sorted(types)}")
+    names = tuple(dict.fromkeys(m.program_name for m in plc_msgs if m.program_name))
     return RecordedRun(path, stats, plc, bearing, accel, temperature,
-                       dict(reader.metadata.custom_data))
+                       dict(reader.metadata.custom_data), names)
 
 
 def _stamp_ns(msg) -> int:
@@ -123,11 +136,27 @@ def _accel(topic: str, msgs: list) -> AccelSeries:
 
 def _stats(topic: str, type_name: str, msgs: list, mcap_sequences: list[int]) -> TopicStats:
     """Gaps by the message's own `sequence` field where it has one, else by the publication
-    sequence numbers the recorder stored in the MCAP records (0 = unknown)."""
+    sequence numbers the recorder stored in the MCAP records (0 = unknown). Time-grid gaps need
+    rig-time header stamps: only decoded topics get them (log times are the recorder's wall clock)."""
     if msgs and hasattr(msgs[0], "sequence"):
         seq = [int(m.sequence) for m in msgs]
     else:
         seq = [s for s in mcap_sequences if s > 0]
     gaps = int(sum(max(0, b - a - 1) for a, b in zip(seq, seq[1:])))
-    return TopicStats(topic, type_name, len(msgs), gaps, seq[0] if seq else None,
-                      seq[-1] if seq else None)
+    stamps = [_stamp_ns(m) for m in msgs] if msgs and hasattr(msgs[0], "header") else []
+    period, grid_gaps, missing = grid_gaps_of(np.sort(np.asarray(stamps, dtype=np.int64)))
+    return TopicStats(topic, type_name, len(mcap_sequences), gaps, seq[0] if seq else None,
+                      seq[-1] if seq else None, period, grid_gaps, missing)
+
+
+def grid_gaps_of(stamps_ns: np.ndarray) -> tuple[int | None, int, int]:
+    """(median interval (ns), number of intervals > GRID_GAP_FACTOR × median, messages missing
+    on the median grid) of sorted stamps; (None, 0, 0) for fewer than three stamps."""
+    if stamps_ns.size < 3:
+        return None, 0, 0
+    dt = np.diff(stamps_ns)
+    period = int(np.median(dt))
+    if period <= 0:
+        return None, 0, 0
+    long = dt[dt > GRID_GAP_FACTOR * period]
+    return period, int(long.size), int(np.sum(np.round(long / period) - 1))

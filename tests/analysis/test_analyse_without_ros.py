@@ -19,7 +19,7 @@ class BlockRos(importlib.abc.MetaPathFinder):
             raise ImportError(f"{name} is blocked: the analyser must run without ROS")
 sys.meta_path.insert(0, BlockRos())
 from tbm_rig_ros.cli import main
-code = main(["analyse", sys.argv[1]])
+code = main(["analyse", *sys.argv[1:]])
 loaded = sorted(m for m in sys.modules if m.split(".")[0] in ROS)
 print("ROS modules loaded:", loaded)
 sys.exit(code)
@@ -33,6 +33,23 @@ def test_analyse_runs_with_every_ros_module_blocked(tmp_path):
     assert "ROS modules loaded: []" in result.stdout
     assert "/rig/sensors/dh5980_x/accel RMS" in result.stdout
     assert "measured" in result.stdout and "model" in result.stdout
+
+
+def test_paper_report_runs_with_every_ros_module_blocked(tmp_path):
+    result = subprocess.run([sys.executable, "-c", BLOCK_ROS, str(SAMPLE_BAG), "--report", "--out", str(tmp_path)],
+                            capture_output=True, text=True, timeout=180)
+    assert result.returncode == 0, result.stderr
+    assert "ROS modules loaded: []" in result.stdout
+    assert "err paper%" in result.stdout and (tmp_path / "report.html").exists()
+
+
+def test_paper_report_bad_bag_gives_one_clear_line(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "tbm_rig_ros.cli", "analyse", str(SAMPLE_BAG),
+                             str(tmp_path / "nope"), "--out", str(tmp_path / "out")],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 1
+    assert "tbm-rig analyse: cannot read bag" in result.stderr and "nope" in result.stderr
+    assert "Traceback" not in result.stderr
 
 
 def test_blocker_really_blocks(tmp_path):

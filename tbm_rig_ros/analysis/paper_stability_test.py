@@ -1,0 +1,103 @@
+"""The speed sweep (paper Fig. 12, Section 3.3) from MEASURED data, beside the model and the paper.
+
+The paper reads phase trajectories and Poincaré sections of its simulation (periodic at 10, 20 and
+40 rpm, chaotic at 30 rpm). Here the same tools run on the recorded acceleration: the phase plane
+is (a, da/dt) of the filtered seat-X signal (the rig measures acceleration, not displacement), the
+section is stroboscopic once per roller pass, the largest Lyapunov exponent is Rosenstein's on the
+signal decimated to `ROSENSTEIN_RATE_HZ`, and `nonlinear.classify_motion` gives the class. The
+model column is the replayed model through the same pipeline. A noise-driven signal (rock
+chipping, sensor noise) gives positive Rosenstein exponents whatever the underlying dynamics: the
+class from data says what the data look like, not what a deterministic model would do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.signal
+
+from tbm_rig_ros.analysis import nonlinear
+from tbm_rig_ros.analysis.errors import AnalysisError
+from tbm_rig_ros.analysis.hold_signals import HoldSignal, OrderBase
+from tbm_rig_ros.analysis.holds import Hold
+from tbm_rig_ros.analysis.paper_dynamics import PAPER_FIG12_CLAIM
+from tbm_rig_ros.analysis.paper_rows import PaperRow
+from tbm_rig_ros.analysis.plots import Curve, Figure
+
+ROSENSTEIN_RATE_HZ = 2000.0
+ROSENSTEIN_S = 4.0
+EMBEDDING_DIM, DELAY_SAMPLES, THEILER_SAMPLES, FIT_SAMPLES = 6, 3, 50, 20
+SKIP_PERIODS = 1                          # the first roller pass: one-sided derivative at the start
+PAPER_ATTRACTORS = {10.0: 13, 40.0: 13}   # Sec. 3.3: "13 periodic attractors" at 10 and 40 rpm
+
+
+@dataclass(frozen=True)
+class Stability:
+    motion: str
+    lyapunov_per_s: float | None
+    section_points: int
+    section: np.ndarray          # (n, 2) per roller pass: a, da/dt
+
+
+def stability_of(signal: HoldSignal, speed_rpm: float) -> Stability:
+    x = signal.samples_mps2
+    fs = signal.sample_rate_hz
+    a, dadt = nonlinear.phase_trajectory(x, fs)
+    t = np.arange(x.size) / fs
+    period = 1.0 / OrderBase.ROLLER_PASS.frequency_hz(speed_rpm)
+    xs, vs = nonlinear.poincare_section(t, a, dadt, period, skip_periods=SKIP_PERIODS)
+    section = np.column_stack((xs, vs))
+    lyap = _rosenstein(x, fs)
+    span = np.array([np.ptp(a), np.ptp(dadt)])   # points count as one within 1e-3 of the trajectory's span
+    span[span == 0] = 1.0
+    count = nonlinear.count_distinct_points(section / span, nonlinear.REL_POINT_TOL) if len(section) else 0
+    motion = nonlinear.classify_motion(section / span, lyap if lyap is not None else 0.0,
+                                       point_tol=nonlinear.REL_POINT_TOL).value if len(section) else "—"
+    if lyap is None and len(section):
+        motion += " (by section only)"
+    return Stability(motion, lyap, count, section)
+
+
+def _rosenstein(x: np.ndarray, fs: float) -> float | None:
+    factor = max(1, int(round(fs / ROSENSTEIN_RATE_HZ)))
+    y = scipy.signal.decimate(x, factor) if factor > 1 else x
+    y = y[: int(ROSENSTEIN_S * fs / factor)]
+    try:
+        return nonlinear.largest_lyapunov_rosenstein(y, fs / factor, EMBEDDING_DIM, DELAY_SAMPLES,
+                                                     THEILER_SAMPLES, FIT_SAMPLES)
+    except AnalysisError:
+        return None   # too short or exactly repeating
+
+
+def stability_rows(bag: str, hold: Hold, topic: str, measured: Stability, model: Stability) -> list[PaperRow]:
+    claim = PAPER_FIG12_CLAIM.get(round(hold.speed_rpm))
+    common = dict(section="stability", bag=bag, operating_point=hold.label, model_variant="model")
+    return [
+        PaperRow(figure="Fig. 12", quantity=f"{topic} motion class", unit="", measured=measured.motion,
+                 model=model.motion, paper=claim, paper_ref="Fig. 12 / Sec. 3.3, paper's simulation" if claim else "",
+                 **common),
+        PaperRow(figure="Fig. 12", quantity=f"{topic} largest Lyapunov exponent (Rosenstein)", unit="1/s",
+                 measured=measured.lyapunov_per_s, model=model.lyapunov_per_s,
+                 note=f"{ROSENSTEIN_S:g} s at {ROSENSTEIN_RATE_HZ:g} Hz, m={EMBEDDING_DIM}, τ={DELAY_SAMPLES}, "
+                      f"Theiler {THEILER_SAMPLES}, fit k<{FIT_SAMPLES}", **common),
+        PaperRow(figure="Fig. 12", quantity=f"{topic} distinct Poincaré points per roller pass", unit="",
+                 measured=float(measured.section_points), model=float(model.section_points),
+                 paper=PAPER_ATTRACTORS.get(round(hold.speed_rpm)),
+                 paper_ref="Sec. 3.3: 13 periodic attractors (section convention not stated)"
+                 if round(hold.speed_rpm) in PAPER_ATTRACTORS else "",
+                 note=f"of {len(measured.section)} sections; tolerance {nonlinear.REL_POINT_TOL:g} of the span",
+                 **common),
+    ]
+
+
+def phase_figure(hold: Hold, topic: str, signal: HoldSignal, measured: Stability, model: Stability) -> Figure:
+    a, dadt = nonlinear.phase_trajectory(signal.samples_mps2, signal.sample_rate_hz)
+    n = min(a.size, int(signal.sample_rate_hz / OrderBase.ROLLER_PASS.frequency_hz(hold.speed_rpm)) * 3)
+    return Figure(f"fig12_phase_{hold.speed_rpm:.0f}rpm",
+                  f"Fig. 12 analogue (measured {topic}), {hold.label}: phase plane (a, da/dt)",
+                  "acceleration (m/s²)", "da/dt (m/s³)",
+                  (Curve("measured trajectory, 3 roller passes", a[:n], dadt[:n], "-"),
+                   Curve("measured Poincaré, per roller pass", measured.section[:, 0], measured.section[:, 1], "o"),
+                   Curve("model Poincaré, per roller pass", model.section[:, 0], model.section[:, 1], "x")),
+                  csv=False)

@@ -1,0 +1,187 @@
+"""The temperature test (paper Section 4, Figs 9, 10, 15, 16): rise curves and steady values per load.
+
+Per load hold: the probe (on the tool body, like the paper's) against two thermal-only replays of
+the recorded PLC history — with the installed interference and with interference 0 ("without
+interference fit"). The like-for-like model value is the tool-body node, where the probe sits; the
+paper compares its BEARING simulation with the body probe (hence "the experiment reads lower"), so
+the rows carrying the paper's 1.94 °C / 2.77 °C compare the probe with the model's cup (outer
+ring). "Steady" = the mean over the last `steady_tail_s` of the hold; time to steady = time from
+the hold's start until the rise first reaches 95 % of its end-of-hold value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tbm_rig_ros.analysis.holds import Hold
+from tbm_rig_ros.analysis.paper_rows import PaperRow
+from tbm_rig_ros.analysis.plots import Curve, Figure
+from tbm_rig_ros.analysis.recorded import Series
+from tbm_rig_ros.analysis.replay import AS_RECORDED, WITHOUT_INTERFERENCE, ModelReplay
+from tbm_rig_ros.model import OperatingPoint, RigParameters, predict_steady
+from tbm_rig_ros.model.calibration_thermal import PAPER_THERMAL
+
+STEADY_TAIL_S = 60.0
+STEADY_TAIL_FRACTION = 0.1
+RISE_FRACTION = 0.95
+BEARING_NODES = ("roller", "cone", "cup")
+VARIANT_NAMES = {AS_RECORDED.label: "with interference fit", WITHOUT_INTERFERENCE.label: "without interference fit"}
+PAPER_MAX_DIFF = {AS_RECORDED.label: PAPER_THERMAL.max_probe_difference_c,
+                  WITHOUT_INTERFERENCE.label: PAPER_THERMAL.max_probe_difference_without_fit_c}
+
+
+@dataclass(frozen=True)
+class LoadCurve:
+    """One load hold: probe and model temperatures on the probe's stamps, t from the hold start."""
+
+    bag: str
+    hold: Hold
+    t_s: np.ndarray
+    probe_c: np.ndarray
+    model_c: dict[str, dict[str, np.ndarray]]    # variant label -> node -> temperatures
+
+    @property
+    def tail(self) -> np.ndarray:
+        tail_s = min(STEADY_TAIL_S, STEADY_TAIL_FRACTION * self.hold.duration_s)
+        return self.t_s >= self.t_s[-1] - tail_s
+
+    def steady(self, values: np.ndarray) -> float:
+        return float(np.mean(values[self.tail]))
+
+
+def load_curve(bag: str, hold: Hold, probe: Series, replays: list[ModelReplay]) -> LoadCurve | None:
+    inside = (probe.stamps_ns >= hold.start_ns) & (probe.stamps_ns <= hold.end_ns)
+    if np.count_nonzero(inside) < 3:
+        return None
+    stamps = probe.stamps_ns[inside]
+    model = {r.variant.label: {n: r.temperature_at(n, stamps) for n in BEARING_NODES + ("body",)}
+             for r in replays}
+    return LoadCurve(bag, hold, (stamps - hold.start_ns) / 1e9, probe.values["temperature"][inside], model)
+
+
+def variants_equal(c: LoadCurve, tol_c: float = 1e-9) -> bool:
+    """True if every model variant of the curve gives the same temperatures at every node."""
+    first = next(iter(c.model_c.values()))
+    return all(np.max(np.abs(nodes[n] - first[n])) <= tol_c for nodes in c.model_c.values() for n in first)
+
+
+def time_to_rise(t_s: np.ndarray, values: np.ndarray, end_value: float) -> float | None:
+    """First t where values − values[0] ≥ RISE_FRACTION·(end_value − values[0]); None if no rise."""
+    rise = end_value - values[0]
+    if rise <= 0:
+        return None
+    reached = np.flatnonzero(values - values[0] >= RISE_FRACTION * rise)
+    return float(t_s[reached[0]]) if reached.size else None
+
+
+def curve_rows(c: LoadCurve) -> list[PaperRow]:
+    common = dict(section="temperature", bag=c.bag, operating_point=c.hold.label)
+    probe = c.steady(c.probe_c)
+    rows = []
+    for label, nodes in c.model_c.items():
+        name = VARIANT_NAMES[label]
+        body, cup = c.steady(nodes["body"]), c.steady(nodes["cup"])
+        rows += [
+            PaperRow(figure="Fig. 16", quantity="steady temperature: probe vs model tool body", unit="°C",
+                     measured=probe, model=body, model_variant=f"{name}, tool body (the probe's node)", **common),
+            PaperRow(figure="Fig. 16", quantity="steady temperature: probe vs model bearing (cup)", unit="°C",
+                     measured=probe, model=cup, model_variant=f"{name}, bearing outer ring (paper's comparison)",
+                     **common),
+            PaperRow(figure="Fig. 15", quantity="rise over the hold: probe vs model tool body", unit="K",
+                     measured=probe - float(c.probe_c[0]), model=body - float(nodes["body"][0]),
+                     model_variant=f"{name}, tool body", **common),
+        ]
+    rows.append(_time_row(c, common))
+    return rows
+
+
+def _time_row(c: LoadCurve, common: dict) -> PaperRow:
+    body = c.model_c[AS_RECORDED.label]["body"]
+    measured = time_to_rise(c.t_s, c.probe_c, c.steady(c.probe_c))
+    model = time_to_rise(c.t_s, body, c.steady(body))
+    long_enough = c.hold.duration_s >= PAPER_THERMAL.steady_window_s[1]
+    return PaperRow(figure="Fig. 9/15", quantity=f"time to {RISE_FRACTION:.0%} of the hold's rise", unit="min",
+                    measured=None if measured is None else measured / 60, model=None if model is None else model / 60,
+                    model_variant="with interference fit, tool body",
+                    paper=PAPER_THERMAL.steady_window_s[1] / 60 if long_enough else None,
+                    paper_ref="Sec. 3.2/Fig. 9 (simulated bearing): sharp rise before 20 min, level by 24 min"
+                    if long_enough else "", note="" if long_enough else
+                    f"hold {c.hold.duration_s / 60:.1f} min, shorter than the paper's 30 min: no paper value",
+                    **common)
+
+
+def summary_rows(curves: list[LoadCurve]) -> list[PaperRow]:
+    """The paper's Fig. 16 statistic: max |model − probe| over the loads, per variant and node."""
+    rows = []
+    for label in curves[0].model_c if curves else ():
+        for node, paper_side in (("cup", True), ("body", False)):
+            diffs = [c.steady(c.model_c[label][node]) - c.steady(c.probe_c) for c in curves]
+            worst = max(diffs, key=abs)
+            rows.append(PaperRow(
+                "temperature", "Fig. 16", f"max |model {node} − probe| over {len(curves)} load(s)", "K",
+                ", ".join(f"{c.hold.radial_load_n:.0f}" for c in curves) + " N", "", None, None,
+                f"{VARIANT_NAMES[label]}, {node}", PAPER_MAX_DIFF[label] if paper_side else None,
+                "Sec. 4/Fig. 16: max simulation − experiment" if paper_side else "",
+                "signed statistic (model − probe) of the largest magnitude", worst))
+    return rows
+
+
+def fig10_rows(curves: list[LoadCurve], params: RigParameters) -> list[PaperRow]:
+    """Model bearing temperatures per load (no sensor measures them) beside the paper's roller values."""
+    paper = {PAPER_THERMAL.low_load_n: PAPER_THERMAL.roller_low_load_c,
+             PAPER_THERMAL.high_load_n: PAPER_THERMAL.roller_high_load_c}
+    rows, roller_steady = [], {}
+    for c in curves:
+        h = c.hold
+        snap = predict_steady(OperatingPoint(h.radial_load_n, h.speed_rpm, h.interference_um), params,
+                              vibration_duration_s=0.0).snapshot
+        roller_steady[h.radial_load_n] = snap.roller_temperature_c
+        for node in BEARING_NODES:
+            ref = paper.get(h.radial_load_n) if node == "roller" else None
+            common = dict(section="temperature", figure="Fig. 10", quantity=f"model {node} temperature", unit="°C",
+                          operating_point=h.label, bag=c.bag, measured=None, paper=ref,
+                          paper_ref="Sec. 3.2/Fig. 10, paper's simulation" if ref is not None else "")
+            rows.append(PaperRow(model=c.steady(c.model_c[AS_RECORDED.label][node]),
+                                 model_variant="end of hold, replay", **common))
+            rows.append(PaperRow(model=getattr(snap, f"{node}_temperature_c"),
+                                 model_variant="steady state (t → ∞)", **common))
+    if PAPER_THERMAL.low_load_n in roller_steady and PAPER_THERMAL.high_load_n in roller_steady:
+        rows.append(PaperRow("temperature", "Fig. 10", "model roller rise 2000 → 8000 N (steady)", "K",
+                             "2000/8000 N", "", None,
+                             roller_steady[PAPER_THERMAL.high_load_n] - roller_steady[PAPER_THERMAL.low_load_n],
+                             "steady state (t → ∞)", PAPER_THERMAL.roller_rise_k, "Sec. 3.2, paper's simulation"))
+    return rows
+
+
+def figures(curves: list[LoadCurve]) -> list[Figure]:
+    if not curves:
+        return []
+    c = min(curves, key=lambda k: abs(k.hold.radial_load_n - 5000.0))
+    t_min = c.t_s / 60
+    with_fit = c.model_c[AS_RECORDED.label]
+    fig9 = Figure("fig9_temperature_vs_time", f"Fig. 9 analogue: temperatures over the hold, {c.hold.label}",
+                  "time from hold start (min)", "temperature (°C)",
+                  (Curve("measured probe (tool body)", t_min, c.probe_c),)
+                  + tuple(Curve(f"model {n}", t_min, with_fit[n], "--") for n in BEARING_NODES + ("body",)))
+    fig15 = Figure("fig15_temperature_rise", f"Fig. 15 analogue: temperature rise, {c.hold.label}",
+                   "time from hold start (min)", "rise (K)",
+                   (Curve("experiment (probe)", t_min, c.probe_c - c.probe_c[0]),)
+                   + tuple(Curve(f"model body {VARIANT_NAMES[k]}", t_min, v["body"] - v["body"][0], "--")
+                           for k, v in c.model_c.items())
+                   + tuple(Curve(f"model cup {VARIANT_NAMES[k]}", t_min, v["cup"] - v["cup"][0], ":")
+                           for k, v in c.model_c.items()))
+    loads = np.array([k.hold.radial_load_n for k in curves])
+    fig16 = Figure("fig16_steady_vs_load", "Fig. 16 analogue: steady temperature per load", "cutter load (N)",
+                   "temperature (°C)", (Curve("experiment (probe)", loads, np.array([k.steady(k.probe_c) for k in curves]), "s-"),)
+                   + tuple(Curve(f"model {n} {VARIANT_NAMES[lab]}", loads,
+                                 np.array([k.steady(k.model_c[lab][n]) for k in curves]), "^--" if n == "cup" else "v:")
+                           for lab in c.model_c for n in ("cup", "body")))
+    fig10 = Figure("fig10_model_temperature_vs_load", "Fig. 10 analogue: model temperatures at the end of each hold",
+                   "cutter load (N)", "temperature (°C)",
+                   tuple(Curve(f"model {n}", loads, np.array([k.steady(k.model_c[AS_RECORDED.label][n]) for k in curves]),
+                               "o-") for n in BEARING_NODES),
+                   (Curve("paper roller (simulation)", np.array([PAPER_THERMAL.low_load_n, PAPER_THERMAL.high_load_n]),
+                          np.array([PAPER_THERMAL.roller_low_load_c, PAPER_THERMAL.roller_high_load_c])),))
+    return [fig9, fig15, fig16, fig10]

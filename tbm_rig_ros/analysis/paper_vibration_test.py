@@ -1,0 +1,155 @@
+"""The vibration test (paper Section 4, Figs 13 and 17): peak and order amplitudes per interference.
+
+Each vibration hold (5000 N, 20 rpm in the paper) of each accelerometer is compared with two model
+replays of the same PLC history: with thermal displacement and the installed interference fit, and
+without both. The paper's Fig. 13 numbers are its SIMULATION; its Fig. 17 gives simulation without,
+simulation with and experiment at 3X, and "max error 7.08 %" = (0.484 − 0.452)/0.452, the paper's
+way of computing an error. Fig. 17's interference is not stated (its 0.452 equals Fig. 13's 30 µm).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tbm_rig_ros.analysis import spectra
+from tbm_rig_ros.analysis.hold_signals import ORDERS, HoldSignal, OrderBase, orders_of
+from tbm_rig_ros.analysis.holds import Hold
+from tbm_rig_ros.analysis.paper_dynamics import PAPER_FIG13_3X, PAPER_FIG13_PEAK
+from tbm_rig_ros.analysis.paper_rows import PaperRow
+from tbm_rig_ros.analysis.plots import Curve, Figure
+from tbm_rig_ros.analysis.replay import AS_RECORDED, WITHOUT_FIT_AND_THERMAL
+
+PAPER_LOAD_N, PAPER_SPEED_RPM = 5000.0, 20.0
+PAPER_FIG17_3X = {AS_RECORDED.label: 0.494, WITHOUT_FIT_AND_THERMAL.label: 0.452}
+PAPER_FIG17_3X_EXPERIMENT = 0.484
+PAPER_MAX_ERROR_PCT = 7.08
+VARIANT_NAMES = {AS_RECORDED.label: "with thermal displacement and interference fit",
+                 WITHOUT_FIT_AND_THERMAL.label: "without thermal displacement and interference fit"}
+
+
+@dataclass(frozen=True)
+class VibrationCase:
+    bag: str
+    hold: Hold
+    topic: str
+    mount: str
+    measured: HoldSignal
+    model: dict[str, HoldSignal]       # replay variant label -> signal
+
+
+def is_paper_point(hold: Hold) -> bool:
+    return abs(hold.radial_load_n - PAPER_LOAD_N) < 1.0 and abs(hold.speed_rpm - PAPER_SPEED_RPM) < 0.5
+
+
+def _paper_value(table: dict[float, float], hold: Hold) -> float | None:
+    return table.get(round(hold.interference_um)) if is_paper_point(hold) else None
+
+
+def case_rows(case: VibrationCase, bases: tuple[OrderBase, ...], section: str = "vibration") -> list[PaperRow]:
+    rows = []
+    for label, model in case.model.items():
+        with_fit = label == AS_RECORDED.label
+        common = dict(section=section, bag=case.bag, operating_point=case.hold.label,
+                      model_variant=VARIANT_NAMES[label])
+        paper = _paper_value(PAPER_FIG13_PEAK, case.hold) if with_fit else None
+        rows.append(PaperRow(figure="Fig. 13a", quantity=f"{case.topic} peak (filtered)", unit="m/s²",
+                             measured=spectra.peak(case.measured.samples_mps2),
+                             model=spectra.peak(model.samples_mps2), paper=paper,
+                             paper_ref="Fig. 13a, paper's simulation" if paper is not None else "",
+                             note=_lost_note(case.measured), **common))
+        rows.append(PaperRow(figure="—", quantity=f"{case.topic} RMS (filtered)", unit="m/s²",
+                             measured=spectra.rms(case.measured.samples_mps2),
+                             model=spectra.rms(model.samples_mps2), **common))
+        rows += _order_rows(case, model, label, bases, common)
+    return rows
+
+
+def _order_rows(case: VibrationCase, model: HoldSignal, label: str, bases, common) -> list[PaperRow]:
+    rows = []
+    for base in bases:
+        meas, pred = orders_of(case.measured, base, case.hold.speed_rpm), orders_of(model, base, case.hold.speed_rpm)
+        if meas is None or pred is None:
+            continue
+        f1 = base.frequency_hz(case.hold.speed_rpm)
+        for k, m, p in zip(ORDERS, meas, pred):
+            paper, ref = _order_paper(case.hold, label, k)
+            rows.append(PaperRow(figure="Fig. 17b" if k == 3 else "Fig. 13b",
+                                 quantity=f"{case.topic} {k}X, X = {base.value} {f1:.4g} Hz", unit="m/s²",
+                                 measured=float(m), model=float(p), paper=paper, paper_ref=ref, **common))
+    return rows
+
+
+def _order_paper(hold: Hold, label: str, order: int) -> tuple[float | None, str]:
+    if order != 3 or not is_paper_point(hold):
+        return None, ""
+    if label == AS_RECORDED.label and round(hold.interference_um) in PAPER_FIG13_3X:
+        return (PAPER_FIG13_3X[round(hold.interference_um)],
+                "Fig. 13b simulation at this interference; Fig. 17b simulation with: 0.494, experiment 0.484")
+    if label == WITHOUT_FIT_AND_THERMAL.label:
+        return PAPER_FIG17_3X[label], "Fig. 17b simulation without (interference not stated); experiment 0.484"
+    return None, ""
+
+
+def _lost_note(signal: HoldSignal) -> str:
+    return f"{signal.lost_blocks} lost blocks in the window (blocks concatenated)" if signal.lost_blocks else ""
+
+
+def max_error_row(rows: list[PaperRow]) -> PaperRow | None:
+    """The paper's 7.08 % beside this report's largest |(measured − model without)/model without| at 3X."""
+    errors = [r.error_paper_pct for r in rows if r.figure == "Fig. 17b" and r.error_paper_pct is not None
+              and r.model_variant == VARIANT_NAMES[WITHOUT_FIT_AND_THERMAL.label]]
+    if not errors:
+        return None
+    worst = max(errors, key=abs)
+    return PaperRow("vibration", "Sec. 4", "max |error| at 3X, paper's way, vs model without", "%", "all vibration holds",
+                    "", None, None, VARIANT_NAMES[WITHOUT_FIT_AND_THERMAL.label], PAPER_MAX_ERROR_PCT,
+                    "Sec. 4: (0.484 − 0.452)/0.452", "statistic = the largest of this report's 3X rows (all bases)",
+                    worst)
+
+
+def figures(cases: list[VibrationCase]) -> list[Figure]:
+    if not cases:
+        return []
+    return [_peak_figure(cases), _spectrum_figure(cases), _fig17_time(cases)]
+
+
+def _peak_figure(cases: list[VibrationCase]) -> Figure:
+    x = np.array([c.hold.interference_um for c in cases])
+    curves = [Curve("measured", x, np.array([spectra.peak(c.measured.samples_mps2) for c in cases]), "s")]
+    for label in VARIANT_NAMES:
+        with_label = [c for c in cases if label in c.model]
+        if with_label:
+            curves.append(Curve(f"model {VARIANT_NAMES[label]}", np.array([c.hold.interference_um for c in with_label]),
+                                np.array([spectra.peak(c.model[label].samples_mps2) for c in with_label]), "^"))
+    paper = (Curve("paper (simulation), Fig. 13a", np.array(sorted(PAPER_FIG13_PEAK)),
+                   np.array([PAPER_FIG13_PEAK[k] for k in sorted(PAPER_FIG13_PEAK)]), "o"),)
+    return Figure("fig13_peak_vs_interference", "Fig. 13a analogue: peak acceleration (filtered) per hold",
+                  "interference (µm)", "peak acceleration (m/s²)", tuple(curves), paper, csv=False)
+
+
+def _spectrum_figure(cases: list[VibrationCase]) -> Figure:
+    curves = []
+    for c in cases:
+        for name, sig in (("measured", c.measured), ("model", c.model.get(AS_RECORDED.label))):
+            if sig is None:
+                continue
+            spec = spectra.amplitude_spectrum(sig.samples_mps2, sig.sample_rate_hz)
+            keep = spec.freq_hz <= 60.0
+            curves.append(Curve(f"{name} {c.topic.split('/')[-2]} {c.hold.interference_um:.0f} µm",
+                                spec.freq_hz[keep], spec.amplitude[keep], "-" if name == "measured" else "--"))
+    return Figure("fig13_spectrum", "Fig. 13b analogue: amplitude spectra 0–60 Hz (filtered)", "frequency (Hz)",
+                  "amplitude (m/s²)", tuple(curves), csv=False)
+
+
+def _fig17_time(cases: list[VibrationCase]) -> Figure:
+    case = min(cases, key=lambda c: abs(c.hold.interference_um - 30.0))
+    n = int(min(1.0 * case.measured.sample_rate_hz, case.measured.samples_mps2.size))
+    t = np.arange(n) / case.measured.sample_rate_hz
+    curves = [Curve("experiment (measured)", t, case.measured.samples_mps2[:n])]
+    for label, sig in case.model.items():
+        m = min(n, sig.samples_mps2.size)
+        curves.append(Curve(f"model {VARIANT_NAMES[label]}", t[:m], sig.samples_mps2[:m], "--"))
+    return Figure("fig17_time", f"Fig. 17a analogue: filtered time domain, {case.hold.label}, {case.topic}",
+                  "time in window (s)", "acceleration (m/s²)", tuple(curves), csv=False)

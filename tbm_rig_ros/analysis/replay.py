@@ -1,0 +1,107 @@
+"""The model's prediction for a recorded operating history: the PLC states replayed through `RigModel`.
+
+Each interval between consecutive PLC states is one model step at the earlier state's operating
+point (thrust, speed, interference), so the model sees the recorded ramps, holds, set-up steps and
+data gaps exactly as the rig did. Variants used by the paper's comparisons: the installed
+interference replaced (`interference_um`, e.g. 0 for "without interference fit"), the thermal fit
+change switched off (`thermal_fit_change=False`: shaft and cone levers at the smallest allowed
+1 µm, so the fit change is ~3e-5 of the physical one), vibration off (thermal only, for hours).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from tbm_rig_ros.analysis.recorded import RecordedRun
+from tbm_rig_ros.model import OperatingPoint, RigModel, RigParameters
+from tbm_rig_ros.model.thermal_displacement import ThermalDisplacementParameters
+from tbm_rig_ros.sensors import Dh5980, Dh5980Config
+
+NODES = ("roller", "cone", "cup", "shaft", "body")
+NO_FIT_CHANGE_LEVER_M = 1e-6
+
+
+@dataclass(frozen=True)
+class ReplayVariant:
+    """What is changed against the recorded history: None = as recorded."""
+
+    label: str
+    interference_um: float | None = None
+    thermal_fit_change: bool = True
+
+
+AS_RECORDED = ReplayVariant("model")
+WITHOUT_INTERFERENCE = ReplayVariant("model without interference fit", interference_um=0.0)
+WITHOUT_FIT_AND_THERMAL = ReplayVariant("model without thermal displacement and interference fit",
+                                        interference_um=0.0, thermal_fit_change=False)
+
+
+@dataclass(frozen=True)
+class ModelReplay:
+    variant: ReplayVariant
+    stamps_ns: np.ndarray               # end of each step (a PLC stamp)
+    temperatures_c: dict[str, np.ndarray]   # per node of NODES, at stamps_ns
+    start_ns: int                       # model time 0; vibration sample k is at start_ns + k/fs
+    seat_x_mps2: np.ndarray
+    disc_y_mps2: np.ndarray
+    sample_rate_hz: float
+
+    def temperature_at(self, node: str, stamps_ns: np.ndarray) -> np.ndarray:
+        return np.interp(stamps_ns, self.stamps_ns, self.temperatures_c[node])
+
+    def channel_between(self, mount: str, start_ns: int, end_ns: int) -> np.ndarray:
+        """Vibration of a mount (seat_x / disc_y) in the DH5980's nominal band, [start, end)."""
+        channel = {"seat_x": self.seat_x_mps2, "disc_y": self.disc_y_mps2}[mount]
+        band = dh5980_band(channel, self.sample_rate_hz, self.sample_rate_hz)
+        t_ns = self.start_ns + (np.arange(band.size) * 1e9 / self.sample_rate_hz).astype(np.int64)
+        return band[(t_ns >= start_ns) & (t_ns < end_ns)]
+
+
+def dh5980_band(true_mps2: np.ndarray, source_rate_hz: float, sample_rate_hz: float) -> np.ndarray:
+    """The DH5980 model with no gain error and no noise: its band filter and decimation only."""
+    sensor = Dh5980(Dh5980Config(source_rate_hz=source_rate_hz, sample_rate_hz=sample_rate_hz,
+                                 gain_error_limit=0.0, noise_rms_mps2=0.0))
+    return sensor.measure(np.asarray(true_mps2, dtype=float))[0]
+
+
+def variant_parameters(params: RigParameters, variant: ReplayVariant) -> RigParameters:
+    if variant.thermal_fit_change:
+        return params
+    levers = ThermalDisplacementParameters(NO_FIT_CHANGE_LEVER_M, NO_FIT_CHANGE_LEVER_M)
+    return dataclasses.replace(params, thermal_displacement=levers)
+
+
+def replay(run: RecordedRun, params: RigParameters, until_ns: int, variant: ReplayVariant = AS_RECORDED,
+           vibration: bool = True, dynamics: bool = False) -> ModelReplay:
+    """Step the model through the PLC history from its first state to the first stamp ≥ `until_ns`.
+
+    The model starts at the first PLC state with every node at the first probe reading, or 20 °C
+    without a probe (the rig starts cold)."""
+    stamps, v = run.plc.stamps_ns, run.plc.values
+    model = RigModel(variant_parameters(params, variant), initial_temperature_c=_initial_c(run),
+                     dynamics=dynamics, vibration=vibration)
+    last = min(int(np.searchsorted(stamps, until_ns, side="left")), stamps.size - 1)
+    temps = {n: np.empty(last) for n in NODES}
+    seat, disc = [], []
+    for i in range(last):
+        interference = v["interference_um"][i] if variant.interference_um is None else variant.interference_um
+        op = OperatingPoint(float(v["thrust_n"][i]), float(v["speed_rpm"][i]), float(interference))
+        result = model.step(op, (int(stamps[i + 1]) - int(stamps[i])) / 1e9)
+        snap = result.snapshot
+        for n in NODES:
+            temps[n][i] = getattr(snap, f"{n}_temperature_c")
+        seat.append(result.seat_x_mps2)
+        disc.append(result.disc_y_mps2)
+    return ModelReplay(variant, stamps[1:last + 1].copy(), temps, int(stamps[0]),
+                       np.concatenate(seat or [np.empty(0)]), np.concatenate(disc or [np.empty(0)]),
+                       params.sample_rate_hz)
+
+
+def _initial_c(run: RecordedRun) -> float:
+    for series in run.temperature.values():
+        if series.stamps_ns.size:
+            return float(series.values["temperature"][0])
+    return 20.0

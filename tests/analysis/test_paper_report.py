@@ -1,0 +1,238 @@
+"""The multi-bag paper report on synthetic bags with known signals (analytic oracles)."""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from analysis.paper_bag_factory import BagSpec, Step, hold_bounds_ns, plc_states, write_bag
+from tbm_rig_ros.analysis import AnalysisError
+from tbm_rig_ros.analysis.hold_signals import OrderBase
+from tbm_rig_ros.analysis.holds import find_holds
+from tbm_rig_ros.analysis.paper_report import build_paper_report
+from tbm_rig_ros.analysis.paper_rows import PaperRow
+from tbm_rig_ros.analysis.paper_thermal_test import time_to_rise
+from tbm_rig_ros.analysis.recorded import grid_gaps_of, load_run
+
+SAMPLE_BAG = Path(__file__).parents[2] / "bags" / "sample" / "bag"
+FS = 5000.0
+X_TOPIC = "/rig/sensors/dh5980_x/accel"
+AMPLITUDES = {25.0: 0.40, 30.0: 0.50, 35.0: 0.60}
+VIB_STEPS = [Step(1, 0, 20, 25), Step(8, 5000, 20, 25), Step(1, 0, 0, 30), Step(8, 5000, 20, 30),
+             Step(1, 0, 0, 35), Step(8, 5000, 20, 35), Step(1, 0, 0, 35)]
+RELATIVE_TOL = 0.01
+
+
+def _sine_per_hold(steps: list[Step], amplitude_of) -> np.ndarray:
+    """A sine at 3 × the roller-pass frequency of each hold's speed, amplitude_of(step), zero elsewhere."""
+    t_end = sum(s.duration_s for s in steps)
+    t = np.arange(int(t_end * FS)) / FS
+    x = np.zeros_like(t)
+    start = 0.0
+    for s in steps:
+        inside = (t >= start) & (t < start + s.duration_s)
+        if s.thrust_n > 0:
+            f3 = 3 * OrderBase.ROLLER_PASS.frequency_hz(s.speed_rpm)
+            x[inside] = amplitude_of(s) * np.sin(2 * np.pi * f3 * t[inside])
+        start += s.duration_s
+    return x
+
+
+@pytest.fixture(scope="module")
+def vibration_report(tmp_path_factory):
+    root = tmp_path_factory.mktemp("vib")
+    samples = _sine_per_hold(VIB_STEPS, lambda s: AMPLITUDES[s.interference_um])
+    bag = write_bag(root / "vibration" / "bag", BagSpec(plc=plc_states(VIB_STEPS), accel={X_TOPIC: ("seat_x", FS, samples)}))
+    return build_paper_report([bag], root / "out")
+
+
+def _rows(report, figure: str, quantity_part: str, variant_part: str = "") -> list[PaperRow]:
+    return [r for r in report.rows if r.figure == figure and quantity_part in r.quantity and variant_part in r.model_variant]
+
+
+def test_find_holds_returns_each_loaded_step():
+    steps = [Step(2, 0, 20, 25), Step(5, 5000, 20, 25), Step(2, 0, 0, 30), Step(5, 3000, 10, 30)]
+    holds = find_holds(load_run_from(steps).plc)
+    assert [(h.start_ns, h.end_ns) for h in holds] == hold_bounds_ns(steps)
+    assert [(h.radial_load_n, h.speed_rpm, h.interference_um) for h in holds] == [(5000, 20, 25), (3000, 10, 30)]
+
+
+def load_run_from(steps, tmp=Path("/tmp")):
+    path = Path(tmp) / f"tbm_holds_{abs(hash(tuple(steps)))}"
+    shutil.rmtree(path, ignore_errors=True)
+    write_bag(path, BagSpec(plc=plc_states(steps)))
+    try:
+        return load_run(path)
+    finally:
+        shutil.rmtree(path, ignore_errors=True)
+
+
+def test_grid_gaps_count_missing_stamps():
+    stamps = np.array([0, 1, 2, 5, 6, 10]) * 1_000_000_000   # 3, 4 and 7, 8, 9 missing
+    assert grid_gaps_of(stamps) == (1_000_000_000, 2, 5)
+
+
+def test_time_to_rise_of_a_first_order_curve():
+    tau, hold = 60.0, 600.0
+    t = np.arange(0.0, hold + 1, 1.0)
+    y = 20.0 + 8.0 * (1 - np.exp(-t / tau))
+    expected = -tau * math.log(1 - 0.95 * (1 - math.exp(-hold / tau)))
+    assert time_to_rise(t, y, y[-1]) == pytest.approx(expected, abs=1.0)
+
+
+def test_errors_the_papers_way_and_the_usual_way():
+    row = PaperRow("vibration", "Fig. 17b", "3X", "m/s²", "", "", measured=0.484, model=0.452)
+    assert row.error_paper_pct == pytest.approx(7.0796, abs=1e-3)       # the paper's 7.08 %
+    assert row.error_usual_pct == pytest.approx(-6.6116, abs=1e-3)
+    assert row.difference == pytest.approx(-0.032)
+
+
+@pytest.mark.parametrize("interference_um", sorted(AMPLITUDES))
+def test_measured_3x_and_peak_of_a_known_sine(vibration_report, interference_um):
+    label = f"{interference_um:.0f} µm"
+    order3 = [r for r in _rows(vibration_report, "Fig. 17b", "3X, X = roller pass") if label in r.operating_point]
+    peak = [r for r in _rows(vibration_report, "Fig. 13a", "peak") if label in r.operating_point]
+    assert order3 and peak
+    for row in order3 + peak:
+        assert row.measured == pytest.approx(AMPLITUDES[interference_um], rel=RELATIVE_TOL)
+
+
+def test_paper_numbers_only_in_the_paper_column(vibration_report):
+    row = [r for r in _rows(vibration_report, "Fig. 13a", "peak", "with thermal") if "30 µm" in r.operating_point][0]
+    assert row.paper == 2.46 and "Fig. 13a" in row.paper_ref
+    assert row.model != 2.46 and row.error_paper_pct == pytest.approx(100 * (row.measured - row.model) / row.model)
+
+
+def test_vibration_report_says_what_it_could_not_compare(vibration_report):
+    missing = " ".join(vibration_report.not_compared)
+    assert "temperature test" in missing and "speed sweep" in missing
+    assert [b.roles for b in vibration_report.bags] == [("vibration",)]
+
+
+def test_html_is_self_contained(vibration_report):
+    page = next(p for p in vibration_report.paths if p.name == "report.html").read_text()
+    assert page.count("data:image/png;base64,") == len([p for p in vibration_report.paths if p.suffix == ".png"]) > 0
+    assert not re.search(r"(src|href)=[\"']?(https?:|//|figures/)", page)
+    assert (vibration_report.paths[0].parent / "comparison.csv").exists()
+
+
+def test_lost_blocks_are_reported(tmp_path):
+    steps = VIB_STEPS[:2]
+    samples = _sine_per_hold(steps, lambda s: 0.5)
+    bag = write_bag(tmp_path / "lossy", BagSpec(plc=plc_states(steps), accel={X_TOPIC: ("seat_x", FS, samples)},
+                                                drop_blocks=(100, 101, 150)))
+    report = build_paper_report([bag], tmp_path / "out")
+    gaps = [r for r in report.rows if r.quantity == f"{X_TOPIC} sequence gaps"]
+    grid = [r for r in report.rows if r.quantity.startswith(f"{X_TOPIC} time-grid gaps")]
+    assert gaps[0].measured == 3 and grid[0].measured == 3
+
+
+# -- temperature test -----------------------------------------------------------------------------
+
+TAU_S, HOLD_S, COOL_S = 40.0, 400.0, 100.0
+RISES_K = {2000.0: 4.0, 6000.0: 9.0}
+
+
+@pytest.fixture(scope="module")
+def temperature_report(tmp_path_factory):
+    root = tmp_path_factory.mktemp("temp")
+    steps = []
+    for load in RISES_K:
+        steps += [Step(HOLD_S, load, 20, 30), Step(COOL_S, 0, 0, 30)]
+    plc = plc_states(steps, period_s=1.0)
+    probe = []
+    for stamp, fields in plc:
+        hold_index = int(stamp // ((HOLD_S + COOL_S) * 1e9))
+        t_in = stamp / 1e9 - hold_index * (HOLD_S + COOL_S)
+        rise = RISES_K[fields["thrust_setpoint_n"]] * (1 - math.exp(-t_in / TAU_S)) if fields["thrust_n"] else 0.0
+        probe.append((stamp, 20.0 + rise))
+    bag = write_bag(root / "temperature" / "bag", BagSpec(plc=plc, probe=probe))
+    return build_paper_report([bag], root / "out")
+
+
+@pytest.mark.parametrize("load", sorted(RISES_K))
+def test_steady_probe_temperature_per_load(temperature_report, load):
+    rows = [r for r in _rows(temperature_report, "Fig. 16", "probe vs model tool body") if f"{load:.0f} N" in r.operating_point]
+    assert len(rows) == 2       # with and without interference fit
+    for row in rows:
+        assert row.measured == pytest.approx(20.0 + RISES_K[load], abs=1e-3)
+
+
+@pytest.mark.parametrize("load", sorted(RISES_K))
+def test_time_to_steady_of_the_probe(temperature_report, load):
+    (row,) = [r for r in _rows(temperature_report, "Fig. 9/15", "time to") if f"{load:.0f} N" in r.operating_point]
+    assert row.measured * 60 == pytest.approx(TAU_S * math.log(20), abs=1.0)
+    assert row.paper is None      # a 400 s hold says nothing about the paper's 24 min
+
+
+def test_temperature_summary_rows_carry_the_papers_numbers(temperature_report):
+    summary = [r for r in temperature_report.rows if r.statistic is not None and "cup" in r.quantity]
+    assert sorted(r.paper for r in summary) == [1.94, 2.77]
+    assert all(r.measured is None and r.model is None for r in summary)
+    assert "vibration test" in " ".join(temperature_report.not_compared)
+
+
+# -- speed sweep ----------------------------------------------------------------------------------
+
+def test_sweep_of_pure_sines_is_periodic_from_data(tmp_path):
+    steps = [Step(1, 0, 10, 30), Step(10, 5000, 10, 30), Step(10, 5000, 40, 30)]
+    samples = _sine_per_hold(steps, lambda s: 0.3)
+    bag = write_bag(tmp_path / "sweep", BagSpec(plc=plc_states(steps), accel={X_TOPIC: ("seat_x", FS, samples)}))
+    report = build_paper_report([bag], tmp_path / "out")
+    motion = {r.operating_point: r for r in report.rows if r.quantity.endswith("motion class")}
+    assert {k: r.measured for k, r in motion.items()} == {"5000 N, 10 rpm, 30 µm": "periodic",
+                                                          "5000 N, 40 rpm, 30 µm": "periodic"}
+    assert {r.paper for r in motion.values()} == {"periodic"}
+    points = [r for r in report.rows if "distinct Poincaré" in r.quantity]
+    assert [r.measured for r in points] == [1.0, 1.0]      # a 3X sine repeats every roller pass
+    order3 = [r for r in report.rows if r.section == "sweep" and "3X, X = roller pass" in r.quantity]
+    assert [r.measured for r in order3] == pytest.approx([0.3, 0.3], rel=RELATIVE_TOL)
+
+
+# -- bad input ------------------------------------------------------------------------------------
+
+def test_not_a_bag(tmp_path):
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "notes.txt").write_text("hello")
+    with pytest.raises(AnalysisError, match="cannot read bag"):
+        build_paper_report([tmp_path / "junk"], tmp_path / "out")
+
+
+def test_truncated_bag(tmp_path):
+    bag = write_bag(tmp_path / "cut", BagSpec(plc=plc_states(VIB_STEPS[:2])))
+    mcap = next(bag.glob("*.mcap"))
+    mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
+    with pytest.raises(AnalysisError):
+        build_paper_report([bag], tmp_path / "out")
+
+
+def test_missing_plc_topic(tmp_path):
+    bag = write_bag(tmp_path / "noplc", BagSpec(probe=[(i * 1_000_000_000, 20.0) for i in range(10)]))
+    with pytest.raises(AnalysisError, match="/rig/plc/state"):
+        build_paper_report([bag], tmp_path / "out")
+
+
+def test_bag_without_a_hold(tmp_path):
+    bag = write_bag(tmp_path / "idle", BagSpec(plc=plc_states([Step(10, 0, 0, 30)])))
+    with pytest.raises(AnalysisError, match="no hold"):
+        build_paper_report([bag], tmp_path / "out")
+
+
+def test_no_bag(tmp_path):
+    with pytest.raises(AnalysisError, match="no bag"):
+        build_paper_report([], tmp_path / "out")
+
+
+# -- the committed sample bag ---------------------------------------------------------------------
+
+def test_sample_bag_end_to_end(tmp_path):
+    report = build_paper_report([SAMPLE_BAG], tmp_path / "out")
+    assert [b.roles for b in report.bags] == [("vibration",)]
+    assert {r.figure for r in report.rows if r.section == "vibration"} >= {"Fig. 13a", "Fig. 13b", "Fig. 17b"}
+    assert (tmp_path / "out" / "report.html").stat().st_size > 10_000
+    assert (tmp_path / "out" / "tables" / "comparison.csv").read_text().startswith("section,figure,quantity")
