@@ -1,0 +1,219 @@
+"""Hardware in the loop: the rig's graph on the wall clock, with real devices in place of nodes.
+
+``hardware_in_the_loop(graph, without)`` is a pure transformation of a ``GraphSpec``: the named
+nodes are left out (a real device publishes their topics instead), every node runs on the wall
+clock (``use_sim_time`` false; the simulator paced at ``real_time_factor`` 1, no ``/clock``, no
+lockstep with the PLC), recorders keep the left-out nodes' topics in their list, and
+``describe()`` says what a device must publish and what else changes.
+
+What each node of the rig publishes and reads is given per module in ``ROLES`` (the nodes'
+own names live in ``tbm_rig_ros.nodes.topics``, which needs rclpy; a test checks that the two
+agree). A module missing from ``ROLES`` is left out without a contract to print.
+"""
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from .command import format_parameter_value
+from .graph import GraphSpec, NodeSpec
+
+__all__ = ["ROLES", "HardwareInTheLoop", "Input", "Port", "Role", "hardware_in_the_loop", "wall_clock"]
+
+
+@dataclass(frozen=True)
+class Port:
+    """A topic a node publishes or reads: its default name (``{name}`` = the node's name), its
+    ROS type, and the node parameter that renames it, if there is one."""
+
+    default: str
+    type_name: str
+    parameter: str | None = None
+
+    def topic(self, node: NodeSpec) -> str:
+        """The topic as ``node`` uses it, after its parameters and remappings."""
+        renamed = node.parameters.get(self.parameter) if self.parameter else None
+        topic = renamed if isinstance(renamed, str) and renamed else self.default.format(name=node.name)
+        return node.remappings.get(topic, topic)
+
+
+@dataclass(frozen=True)
+class Input:
+    """A topic a node reads, and what the node does while nothing arrives on it."""
+
+    port: Port
+    meanwhile: str
+
+
+@dataclass(frozen=True)
+class Role:
+    """What the nodes of one module do in the rig, as far as replacing them is concerned."""
+
+    publishes: tuple[Port, ...] = ()
+    reads: tuple[Input, ...] = ()
+    wall_clock_parameters: Mapping[str, Any] = field(default_factory=dict)
+    records: bool = False  # a recorder: its `topics` list must hold what devices publish
+
+
+PLC_STATE = Port("/rig/plc/state", "tbm_rig_msgs/msg/PlcState")
+BEARING_STATE = Port("/rig/bearing/state", "tbm_rig_msgs/msg/BearingState")
+VIBRATION = Port("/rig/bearing/vibration", "tbm_rig_msgs/msg/VibrationBlock")
+ACCEL = Port("/rig/sensors/{name}/accel", "tbm_rig_msgs/msg/AccelBlock", "output_topic")
+TEMPERATURE = Port("/rig/sensors/{name}/temperature", "sensor_msgs/msg/Temperature", "output_topic")
+PLC_TEMPERATURE = Port("/rig/sensors/thermo_body/temperature", "sensor_msgs/msg/Temperature",
+                       "temperature_topic")
+
+CLOCK = "/clock"
+NOTHING_TO_PROCESS = "nothing to process until it arrives"
+
+ROLES: dict[str, Role] = {
+    "tbm_rig_ros.nodes.bearing_sim": Role(
+        publishes=(BEARING_STATE, VIBRATION),
+        reads=(Input(PLC_STATE, "steps unloaded (0 N, 0 rpm) until it arrives"),),
+        wall_clock_parameters={"publish_clock": False, "lockstep_plc": False,
+                               "real_time_factor": 1.0}),
+    "tbm_rig_ros.nodes.plc": Role(
+        publishes=(PLC_STATE,),
+        reads=(Input(PLC_TEMPERATURE, "over-temperature interlock idle until it arrives"),)),
+    "tbm_rig_ros.nodes.dh5980": Role(publishes=(ACCEL,), reads=(Input(VIBRATION, NOTHING_TO_PROCESS),)),
+    "tbm_rig_ros.nodes.thermo": Role(publishes=(TEMPERATURE,),
+                                     reads=(Input(BEARING_STATE, NOTHING_TO_PROCESS),)),
+    "tbm_rig_ros.nodes.recorder": Role(records=True),
+}
+NO_ROLE = Role()
+CONTRACT_REFERENCE = ("device contract: reliable, volatile QoS; header.stamp = wall-clock time of "
+                      "the (first) sample in integer ns; sequence +1 per message, never refilled "
+                      "(README: Hardware in the loop)")
+
+
+@dataclass(frozen=True)
+class HardwareInTheLoop:
+    """The graph to start (on the wall clock) and the nodes a device replaces."""
+
+    graph: GraphSpec
+    left_out: tuple[NodeSpec, ...]
+    roles: Mapping[str, Role] = field(default_factory=lambda: ROLES)
+
+    def device_topics(self) -> list[tuple[str, str]]:
+        """(topic, type name) a device must publish, for every left-out node with a role."""
+        return [(port.topic(node), port.type_name)
+                for node in self.left_out for port in self._role(node).publishes]
+
+    def describe(self) -> list[str]:
+        """Lines for the operator: what is left out, what a device must publish, what changes."""
+        lines = [self._headline(), self._clock_line()]
+        if self.device_topics():
+            lines.append(CONTRACT_REFERENCE)
+        lines += self._reader_lines() + self._recorder_lines()
+        return lines[:1] + ["  " + line for line in lines[1:]]
+
+    def _role(self, node: NodeSpec) -> Role:
+        return _role(node, self.roles)
+
+    def _headline(self) -> str:
+        if not self.left_out:
+            return "wall-clock mode: no node left out; graph paced to the wall clock"
+        names = ", ".join(node.name for node in self.left_out)
+        duties = [f"{type_name} on {topic}" for topic, type_name in self.device_topics()]
+        duties += [f"what node {node.name!r} published (its module has no HIL contract)"
+                   for node in self.left_out if node.module not in self.roles]
+        duty = f"a device must publish {' and '.join(duties)}" if duties else "no device topics"
+        return f"HIL mode: {names} left out; {duty}; graph paced to the wall clock"
+
+    def _clock_line(self) -> str:
+        parts = ["use_sim_time false on every node, no /clock"]
+        for node in self.graph.nodes:
+            changed = self._role(node).wall_clock_parameters
+            if changed:
+                values = ", ".join(f"{k} {format_parameter_value(v)}" for k, v in changed.items())
+                parts.append(f"{node.name}: {values}")
+        return "; ".join(parts)
+
+    def _reader_lines(self) -> list[str]:
+        """Who reads a device topic, and what they do until it arrives."""
+        lines = []
+        for topic, type_name in self.device_topics():
+            readers: dict[str, list[str]] = {}  # what they do meanwhile → who
+            for node in self.graph.nodes:
+                for read in self._role(node).reads:
+                    if read.port.topic(node) == topic:
+                        readers.setdefault(read.meanwhile, []).append(node.name)
+            lines += [f"{', '.join(names)} read{'s' if len(names) == 1 else ''} {type_name} on "
+                      f"{topic} from the device ({meanwhile})" for meanwhile, names in readers.items()]
+        return lines
+
+    def _recorder_lines(self) -> list[str]:
+        recorders = [node for node in self.graph.nodes if self._role(node).records]
+        if not recorders:
+            return ["no recorder in the graph: nothing is recorded"]
+        device = ", ".join(topic for topic, _ in self.device_topics())
+        if not device:
+            return []
+        lines = []
+        for recorder in recorders:
+            if _records_everything(recorder):
+                lines.append(f"{recorder.name} records every topic, the device's too")
+            elif "topics" in recorder.parameters:
+                lines.append(f"{recorder.name} records {device} from the device")
+            else:
+                lines.append(f"{recorder.name} takes its topics from its params file: check that "
+                             f"it records {device}")
+        return lines
+
+
+def wall_clock(graph: GraphSpec, roles: Mapping[str, Role] = ROLES) -> GraphSpec:
+    """A copy of ``graph`` running on the wall clock: ``use_sim_time`` false for the graph and
+    for every node that sets it, each role's ``wall_clock_parameters``, and ``/clock`` taken
+    out of the recorders' topic lists."""
+    nodes = tuple(_on_wall_clock(node, _role(node, roles)) for node in graph.nodes)
+    return dataclasses.replace(graph, nodes=nodes,
+                               parameters={**graph.parameters, "use_sim_time": False})
+
+
+def hardware_in_the_loop(graph: GraphSpec, without: str | Iterable[str] = (),
+                         roles: Mapping[str, Role] = ROLES) -> HardwareInTheLoop:
+    """``graph`` on the wall clock without the nodes named in ``without``, whose topics the
+    recorders keep recording; ``GraphError`` for a name the graph does not have."""
+    names = {without} if isinstance(without, str) else set(without)
+    kept = wall_clock(graph.without(names), roles)
+    left_out = tuple(node for node in graph.nodes if node.name in names)
+    setup = HardwareInTheLoop(kept, left_out, roles)
+    device = [topic for topic, _ in setup.device_topics()]
+    nodes = tuple(_recording(node, device) if _role(node, roles).records else node
+                  for node in kept.nodes)
+    return dataclasses.replace(setup, graph=dataclasses.replace(kept, nodes=nodes))
+
+
+def _role(node: NodeSpec, roles: Mapping[str, Role]) -> Role:
+    return roles.get(node.module or "", NO_ROLE)
+
+
+def _on_wall_clock(node: NodeSpec, role: Role) -> NodeSpec:
+    parameters = dict(node.parameters)
+    if "use_sim_time" in parameters:
+        parameters["use_sim_time"] = False
+    parameters.update(role.wall_clock_parameters)
+    listed = parameters.get("topics")
+    if role.records and isinstance(listed, list) and CLOCK in listed:
+        # nothing publishes /clock on the wall clock; an empty /clock in the bag would make a
+        # player take the bag for one that carries its own rig time
+        parameters["topics"] = [topic for topic in listed if topic != CLOCK]
+    return dataclasses.replace(node, parameters=parameters)
+
+
+def _records_everything(recorder: NodeSpec) -> bool:
+    return recorder.parameters.get("all_topics") is True
+
+
+def _recording(recorder: NodeSpec, device_topics: list[str]) -> NodeSpec:
+    """The recorder with the device's topics added to an explicit ``topics`` list."""
+    listed = recorder.parameters.get("topics")
+    if _records_everything(recorder) or not isinstance(listed, list):
+        return recorder
+    missing = [topic for topic in device_topics if topic not in listed]
+    if not missing:
+        return recorder
+    return dataclasses.replace(recorder, parameters={**recorder.parameters,
+                                                     "topics": [*listed, *missing]})
