@@ -29,10 +29,17 @@ def _parser() -> argparse.ArgumentParser:
                     help="run on the wall clock (HIL pacing) even with no node left out")
     up.set_defaults(func=_cmd_up)
     exp = sub.add_parser("experiment", help="run a PLC program through the graph, record, analyse")
-    exp.add_argument("--out", type=Path, default=Path("runs/default"), help="output directory")
+    exp.add_argument("suite", nargs="?", choices=["paper"],
+                     help="paper: the paper's temperature test, vibration test and speed sweep, "
+                          "one bag each, then DIR/report.html")
+    exp.add_argument("--out", type=Path, help="output directory (default runs/default, runs/paper)")
+    exp.add_argument("--runs", default="temperature,vibration,speed_sweep",
+                     help="paper: comma-separated subset of temperature, vibration, speed_sweep")
+    exp.add_argument("--scale", type=float, default=1.0,
+                     help="paper: holds and cooling last this fraction of the protocol's (0 < f ≤ 1)")
     exp.add_argument("--program", type=Path, help="PLC program YAML (default: 5000 N, 20 rpm, 30 µm)")
     exp.add_argument("--graph", type=Path, help="graph YAML (default: the packaged rig)")
-    exp.add_argument("--timeout-s", type=float, default=600.0, help="wall-time limit")
+    exp.add_argument("--timeout-s", type=float, default=1800.0, help="wall-time limit per run")
     exp.add_argument("--profile", choices=["physical", "paper"], default="physical",
                      help="model profile of the simulator (and of the analysis)")
     exp.set_defaults(func=_cmd_experiment)
@@ -78,6 +85,9 @@ def _cmd_experiment(args) -> int:
     from tbm_rig_ros.experiment import ExperimentError, run_experiment
     from tbm_rig_ros.model import Profile
     from tbm_rig_ros.plc import PlcInputError
+    if args.suite == "paper":
+        return _cmd_experiment_paper(args)
+    args.out = args.out or Path("runs/default")
     try:
         result = run_experiment(args.out, args.program, args.graph, timeout_s=args.timeout_s,
                                 profile=Profile(args.profile))
@@ -88,6 +98,26 @@ def _cmd_experiment(args) -> int:
           f"for {result.program.duration_s:g} s of rig time")
     print(f"[experiment] bag: {result.bag_path}")
     return _analyse(result.bag_path, args.out)
+
+
+def _cmd_experiment_paper(args) -> int:
+    import time
+
+    from tbm_rig_ros.experiment import ExperimentError
+    from tbm_rig_ros.model import Profile
+    from tbm_rig_ros.paper_experiment import run_paper
+    from tbm_rig_ros.plc import PlcInputError
+    out = args.out or Path("runs/paper")
+    started = time.monotonic()
+    try:
+        results = run_paper(out, tuple(r.strip() for r in args.runs.split(",") if r.strip()), args.scale,
+                            Profile(args.profile), timeout_s=args.timeout_s)
+    except (ExperimentError, PlcInputError, RuntimeError) as exc:
+        print(f"tbm-rig experiment paper: FAILED: {exc}", file=sys.stderr)
+        return 1
+    code = _paper_report([r.bag_path for r in results], out)
+    print(f"[paper] done in {time.monotonic() - started:.1f} s wall; report: {out / 'report.html'}")
+    return code
 
 
 def _cmd_model(args) -> int:
@@ -136,7 +166,10 @@ def _paper_report(bags: list[Path], out: Path) -> int:
     except AnalysisError as exc:
         print(f"tbm-rig analyse: {exc}", file=sys.stderr)
         return 1
-    print(text_table([r for r in report.rows if r.section != "data"]))
+    with_paper = [r for r in report.rows if r.paper is not None]
+    print(f"[analyse] {len(with_paper)} of {len(report.rows)} comparison rows carry a published number "
+          f"(all rows: {out / 'tables' / 'comparison.csv'}):")
+    print(text_table(with_paper))
     for line in report.findings + report.not_compared:
         print(f"[analyse] {line}")
     print(f"[analyse] wrote {len(report.paths)} files; report: {out / 'report.html'}")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from typing import Callable, TextIO
+from typing import Callable
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -101,21 +101,19 @@ class Conductor:
     def stop_simulator(self) -> str:
         return self.call(self.stop_client, Trigger.Request()).message
 
-    def follow_program(self, program: Program, timeout_s: float, out: TextIO) -> None:
-        total_s = program.duration_s
-        next_report = [0.0]
-        started = time.monotonic()
+    def follow_program(self, program: Program, timeout_s: float,
+                       progress: Callable[[float, PlcState], None]) -> None:
+        """Wait until the PLC reports the program completed and idle; `progress(rig_s, state)`
+        for each new state seen."""
+        seen = [None]
 
         def done() -> bool:
             plc = self.plc
             if plc is None:
                 return False
-            rig_s = plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9
-            if rig_s >= next_report[0]:
-                print(f"[experiment] rig time {rig_s:7.1f} / {total_s:g} s  "
-                      f"thrust {plc.thrust_n:6.0f} N  speed {plc.speed_rpm:4.1f} rpm  "
-                      f"wall {time.monotonic() - started:5.1f} s", file=out, flush=True)
-                next_report[0] = rig_s + total_s / 10
+            if plc is not seen[0]:
+                seen[0] = plc
+                progress(plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9, plc)
             return plc.programs_completed >= 1 and plc.mode == Mode.IDLE
         self.wait_for(done, timeout_s, f"program '{program.name}' to complete")
 

@@ -15,7 +15,7 @@ import time
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import TextIO
+from typing import Any, Callable, TextIO
 
 from tbm_rig_ros.launch import GraphSpec, Launcher, load_graph
 from tbm_rig_ros.model.profiles import Profile
@@ -23,6 +23,9 @@ from tbm_rig_ros.plc import Program, load_program
 
 DEFAULT_GRAPH = resources.files("tbm_rig_ros") / "graphs" / "rig.yaml"
 DEFAULT_PROGRAM = resources.files("tbm_rig_ros") / "programs" / "default.yaml"
+
+
+Progress = Callable[[float, Any], None]  # (rig time in s, latest PlcState)
 
 
 class ExperimentError(RuntimeError):
@@ -85,11 +88,14 @@ def _start_gate(graph: GraphSpec) -> dict[str, int]:
             + ("/rig/bearing/state" in recorded)}
 
 
-def run_experiment(out_dir: Path, program_path: Path | None = None, graph_path: Path | None = None,
-                   sink: TextIO | None = None, timeout_s: float = 600.0,
-                   profile: Profile = Profile.PHYSICAL) -> ExperimentResult:
-    """Run one program through the graph; the bag lands in `out_dir/bag`."""
-    program = load_program(program_path or DEFAULT_PROGRAM)
+def run_experiment(out_dir: Path, program_path: Path | Program | None = None,
+                   graph_path: Path | None = None, sink: TextIO | None = None,
+                   timeout_s: float = 600.0, profile: Profile = Profile.PHYSICAL,
+                   progress: Progress | None = None) -> ExperimentResult:
+    """Run one program (a YAML path or a parsed `Program`) through the graph; the bag lands in
+    `out_dir/bag`. `progress(rig_s, plc_state)` is called as the run advances (default: a line
+    to `sink` every tenth of the program)."""
+    program = program_path if isinstance(program_path, Program) else load_program(program_path or DEFAULT_PROGRAM)
     bag_path = Path(out_dir) / "bag"
     if bag_path.exists():
         raise ExperimentError(f"{bag_path} already exists; choose another --out")
@@ -100,7 +106,7 @@ def run_experiment(out_dir: Path, program_path: Path | None = None, graph_path: 
     start = time.monotonic()
     with Launcher(graph, sink=sink) as launcher:
         launcher.start()
-        _conduct(launcher, graph, program, timeout_s, sink or sys.stdout)
+        _conduct(launcher, graph, program, timeout_s, sink or sys.stdout, progress)
         code = launcher.shutdown()
     if code != 0:
         raise ExperimentError(f"graph exited with code {code}; see the node output above")
@@ -110,7 +116,7 @@ def run_experiment(out_dir: Path, program_path: Path | None = None, graph_path: 
 
 
 def _conduct(launcher: Launcher, graph: GraphSpec, program: Program, timeout_s: float,
-             out: TextIO) -> None:
+             out: TextIO, progress: Progress | None) -> None:
     from tbm_rig_ros.conductor import Conductor  # rclpy is imported only here
 
     recorded = _recorded_topics(graph)
@@ -119,9 +125,21 @@ def _conduct(launcher: Launcher, graph: GraphSpec, program: Program, timeout_s: 
         reply = conductor.run_program(program)
         print(f"[experiment] {reply}", file=out, flush=True)
         conductor.start_simulator()
-        conductor.follow_program(program, timeout_s, out)
+        conductor.follow_program(program, timeout_s, progress or tenths_printer(program, out))
         conductor.stop_simulator()
         conductor.wait_until_drained(timeout_s=60.0)
+
+
+def tenths_printer(program: Program, out: TextIO) -> Progress:
+    """A progress line every tenth of the program's rig time."""
+    total_s, started, next_s = program.duration_s, time.monotonic(), [0.0]
+
+    def report(rig_s: float, plc) -> None:
+        if rig_s >= next_s[0]:
+            print(f"[experiment] rig time {rig_s:7.1f} / {total_s:g} s  thrust {plc.thrust_n:6.0f} N  "
+                  f"speed {plc.speed_rpm:4.1f} rpm  wall {time.monotonic() - started:5.1f} s", file=out, flush=True)
+            next_s[0] = rig_s + total_s / 10
+    return report
 
 
 def _recorded_topics(graph: GraphSpec) -> list[str]:

@@ -230,9 +230,16 @@ def quasi_static_equilibrium(t, fx, fy, x0, y0, p, tol_m):
                 jxy += k * cp * sp
                 jyy += k * sp * sp
         det = jxx * jyy - jxy * jxy
-        if det <= 0.0:  # no or one roller loaded: push into the load
-            x += 1e-7 * fx / (abs(fx) + abs(fy) + 1e-300)
-            y += 1e-7 * fy / (abs(fx) + abs(fy) + 1e-300)
+        if det <= 1e-12 * (jxx + jyy) ** 2:  # no or one roller loaded (inside the clearance)
+            step = _along_load(fx, fy, x, y, rx, ry, jxx, jxy, jyy, ct, st, p)
+            if math.isnan(step):
+                return math.nan, math.nan
+            norm = math.hypot(fx, fy)
+            x += step * fx / norm
+            y += step * fy / norm
+            # one roller carries the load: a residual across it of ≤ 1e-4 of the load is accepted
+            if abs(step) < tol_m and math.hypot(rx, ry) <= 1e-4 * norm + 1e-9:
+                return x, y
             continue
         dx = (jyy * rx - jxy * ry) / det
         dy = (jxx * ry - jxy * rx) / det
@@ -241,6 +248,33 @@ def quasi_static_equilibrium(t, fx, fy, x0, y0, p, tol_m):
         if abs(dx) + abs(dy) < tol_m:
             return x, y
     return math.nan, math.nan
+
+
+@njit(cache=True)
+def _along_load(fx, fy, x, y, rx, ry, jxx, jxy, jyy, ct, st, p):
+    """Step along the load direction u when fewer than two rollers carry load: a 1-D Newton
+    step with the stiffness along u if one roller is loaded, else the move that closes the gap
+    of the roller best aligned with u. NaN if the load is zero or no roller faces it."""
+    norm = math.hypot(fx, fy)
+    if norm == 0.0:
+        return math.nan
+    ux, uy = fx / norm, fy / norm
+    ku = jxx * ux * ux + 2.0 * jxy * ux * uy + jyy * uy * uy
+    if ku > 0.0:
+        return -(rx * ux + ry * uy) / ku
+    nz = int(p[P_Z])
+    ca, cl = p[P_COS_A], p[P_CLEAR]
+    best, gap = 0.0, 0.0
+    for j in range(nz):
+        c0, s0 = p[P_ANGLES + j], p[P_ANGLES + nz + j]
+        cp = c0 * ct - s0 * st
+        sp = s0 * ct + c0 * st
+        c = cp * ux + sp * uy
+        if c > best:
+            best, gap = c, cl - (x * cp + y * sp) * ca
+    if best <= 0.0:
+        return math.nan
+    return max(gap, 0.0) / (best * ca) * (1.0 + 1e-9) + 1e-12
 
 
 @njit(cache=True)
