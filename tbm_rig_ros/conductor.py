@@ -38,6 +38,7 @@ class Conductor:
         self.run_client = n.create_client(RunProgram, "/plc/run_program")
         self.start_client = n.create_client(Trigger, "/bearing_sim/start")
         self.stop_client = n.create_client(Trigger, "/bearing_sim/stop")
+        self.estop_client = n.create_client(Trigger, "/plc/estop")
 
     def __enter__(self) -> "Conductor":
         return self
@@ -97,6 +98,10 @@ class Conductor:
         reply = self.call(self.start_client, Trigger.Request())
         if not reply.success:
             raise ConductorError(f"bearing_sim refused to start: {reply.message}")
+
+    def estop(self) -> str:
+        """Press the PLC's e-stop (thrust ramps to zero at the e-stop rate, the latch holds)."""
+        return self.call(self.estop_client, Trigger.Request()).message
 
     def stop_simulator(self) -> str:
         return self.call(self.stop_client, Trigger.Request()).message

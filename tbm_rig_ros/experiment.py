@@ -91,16 +91,20 @@ def _start_gate(graph: GraphSpec) -> dict[str, int]:
 def run_experiment(out_dir: Path, program_path: Path | Program | None = None,
                    graph_path: Path | None = None, sink: TextIO | None = None,
                    timeout_s: float = 600.0, profile: Profile = Profile.PHYSICAL,
-                   progress: Progress | None = None) -> ExperimentResult:
+                   progress: Progress | None = None, step_s: float | None = None) -> ExperimentResult:
     """Run one program (a YAML path or a parsed `Program`) through the graph; the bag lands in
     `out_dir/bag`. `progress(rig_s, plc_state)` is called as the run advances (default: a line
-    to `sink` every tenth of the program)."""
+    to `sink` every tenth of the program). `step_s`: the simulator's step (vibration block
+    length) instead of the graph's, unless the run is thermal-only."""
     program = program_path if isinstance(program_path, Program) else load_program(program_path or DEFAULT_PROGRAM)
     bag_path = Path(out_dir) / "bag"
     if bag_path.exists():
         raise ExperimentError(f"{bag_path} already exists; choose another --out")
     bag_path.parent.mkdir(parents=True, exist_ok=True)
-    graph = prepare_graph(load_graph(graph_path or DEFAULT_GRAPH), bag_path, program, profile)
+    graph = load_graph(graph_path or DEFAULT_GRAPH)
+    if step_s is not None:
+        graph = graph.with_parameters("bearing_sim", {"step_sec": step_s})
+    graph = prepare_graph(graph, bag_path, program, profile)
     os.environ["ROS_DOMAIN_ID"] = str(default_domain_id())
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     start = time.monotonic()

@@ -25,6 +25,7 @@ from tbm_rig_ros.plc.program import scale_program
 PROGRAMS = resources.files("tbm_rig_ros") / "programs" / "paper"
 RUNS = ("temperature", "vibration", "speed_sweep")
 PROGRESS_PERIOD_S = 5.0   # wall time between progress lines
+STEP_S = 0.1  # simulator step with accelerometers (2000-sample blocks): ×11 instead of ×8 at 0.05 s
 
 
 @dataclass(frozen=True)
@@ -49,36 +50,36 @@ def run_paper(out_dir: Path, runs: tuple[str, ...] = RUNS, scale: float = 1.0,
     """Run the selected programmes one after the other; return where their bags are."""
     programs = paper_programs(runs, scale)
     total_rig_s = sum(p.duration_s for p in programs.values())
-    done_rig_s, results, started = 0.0, [], time.monotonic()
+    results, started = [], time.monotonic()
     print(f"[paper] {len(programs)} run(s), {total_rig_s / 3600:.2f} h of rig time: "
           + ", ".join(f"{r} ({p.duration_s / 3600:.2f} h)" for r, p in programs.items()), file=out, flush=True)
-    for name, program in programs.items():
+    for index, (name, program) in enumerate(programs.items()):
         run_dir = Path(out_dir) / name
         run_dir.mkdir(parents=True, exist_ok=True)
-        progress = _progress_printer(name, program, done_rig_s, total_rig_s, started, out)
+        progress = _progress_printer(f"run {index + 1}/{len(programs)} {name}", program, started, out)
         with (run_dir / "graph.log").open("w", encoding="utf-8") as log:
             result = run_experiment(run_dir, program, sink=log, timeout_s=timeout_s, profile=profile,
-                                    progress=progress)
-        done_rig_s += program.duration_s
+                                    progress=progress, step_s=STEP_S)
         results.append(RunResult(name, program, result.bag_path, result.wall_s))
         print(f"[paper] {name}: {program.duration_s / 3600:.2f} h of rig time in {result.wall_s:.1f} s wall "
               f"(×{program.duration_s / result.wall_s:.0f}); bag {result.bag_path}", file=out, flush=True)
     return results
 
 
-def _progress_printer(name: str, program: Program, done_rig_s: float, total_rig_s: float,
-                      started: float, out: TextIO):
+def _progress_printer(label: str, program: Program, started: float, out: TextIO):
+    """A line every PROGRESS_PERIOD_S of wall time: rig time done, the PLC's step and state."""
     next_wall = [0.0]
 
     def report(rig_s: float, plc) -> None:
         now = time.monotonic()
-        if now < next_wall[0] and rig_s < program.duration_s:
+        if now < next_wall[0]:
             return
         next_wall[0] = now + PROGRESS_PERIOD_S
-        overall = (done_rig_s + min(rig_s, program.duration_s)) / total_rig_s
-        print(f"[paper] {name:12s} rig {_hms(rig_s)} / {_hms(program.duration_s)}  "
-              f"step {plc.program_step + 1:2d}/{max(plc.program_step_count, 1):2d} {plc.thrust_n:5.0f} N "
-              f"{plc.speed_rpm:4.1f} rpm {plc.interference_um:4.1f} µm   all runs {100 * overall:5.1f} %  "
+        done = min(rig_s / program.duration_s, 1.0)
+        step = f"step {plc.program_step + 1:2d}/{plc.program_step_count:2d}" if plc.program_step_count \
+            else "step  —/— "
+        print(f"[paper] {label:20s} rig {_hms(rig_s)} / {_hms(program.duration_s)} ({100 * done:5.1f} %)  "
+              f"{step} {plc.thrust_n:5.0f} N {plc.speed_rpm:4.1f} rpm {plc.interference_um:4.1f} µm  "
               f"wall {now - started:6.1f} s", file=out, flush=True)
     return report
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+import scipy.fft
 import scipy.ndimage
 import scipy.signal
 
@@ -60,16 +61,19 @@ def amplitude_spectrum(x, sample_rate_hz: float, window: str = "hann") -> Spectr
     amplitude[k] = |rfft(x·w)[k]|·2/Σw (DC and, for even lengths, Nyquist not doubled), so a sine
     of amplitude A centred on a bin reads exactly A. Off-bin tones read low (scalloping, up to
     15 % for hann); use `tone_amplitude` or `order_amplitudes`, which interpolate. The mean is not
-    removed.
+    removed. A length with large prime factors is zero-padded to the next fast FFT length (an
+    FFT of 1 159 999 samples takes 0.3 s, of 1 160 000 samples 0.03 s): the bins get finer, the
+    amplitude scale stays.
     """
     sig = checks.series("x", x)
     fs = checks.positive("sample_rate_hz", sample_rate_hz)
     win = scipy.signal.get_window(_window_name(window), sig.size, fftbins=True)
-    amp = np.abs(np.fft.rfft(sig * win)) / np.sum(win)
+    n = scipy.fft.next_fast_len(sig.size, real=True)
+    amp = np.abs(scipy.fft.rfft(sig * win, n)) / np.sum(win)
     amp[1:] *= 2.0
-    if sig.size % 2 == 0:
+    if n % 2 == 0:
         amp[-1] /= 2.0
-    return Spectrum(np.fft.rfftfreq(sig.size, d=1.0 / fs), amp, window)
+    return Spectrum(np.fft.rfftfreq(n, d=1.0 / fs), amp, window)
 
 
 def _interpolated_peak(spec: Spectrum, k: int) -> float:

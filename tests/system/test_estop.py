@@ -1,0 +1,105 @@
+"""System test: an e-stop pressed during a cut ramps the thrust to zero at the e-stop rate, and
+the bag records it (mode ESTOP, the latch, the ramp, the abandoned program)."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from tbm_rig_ros.analysis import load_run  # noqa: E402
+from tbm_rig_ros.experiment import DEFAULT_GRAPH, prepare_graph  # noqa: E402
+from tbm_rig_ros.launch import Launcher, load_graph  # noqa: E402
+from tbm_rig_ros.model import Profile  # noqa: E402
+from tbm_rig_ros.plc import Mode, parse_program  # noqa: E402
+
+pytestmark = pytest.mark.system
+
+PROGRAM = parse_program("""
+name: estop-test
+interference_um: 30
+sensors: [dh5980_x, thermo_body]
+steps:
+  - {name: run-up, thrust_n: 0, speed_rpm: 20, duration_s: 1.5}
+  - {name: cut, thrust_n: 5000, speed_rpm: 20, duration_s: 60}
+  - {name: unload, thrust_n: 0, speed_rpm: 0, duration_s: 1}
+""")
+ESTOP_RAMP_N_PER_S = 8000.0  # the PLC's default estop_thrust_ramp_n_per_s
+
+
+@contextlib.contextmanager
+def isolated_ros_env():
+    """This process (the conductor) and the graph's nodes in a domain of their own, localhost."""
+    from conftest import unique_domain_id
+    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
+    os.environ.update(ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    try:
+        yield
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
+def rig_s(plc) -> float:
+    return plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9
+
+
+@pytest.fixture(scope="module")
+def estop_bag(tmp_path_factory):
+    from tbm_rig_ros.conductor import Conductor
+    out = tmp_path_factory.mktemp("estop")
+    graph = prepare_graph(load_graph(DEFAULT_GRAPH), out / "bag", PROGRAM, Profile.PHYSICAL)
+    recorded = [t for t in graph.node("recorder").parameters["topics"] if t]
+    with isolated_ros_env(), (out / "graph.log").open("w") as log, Launcher(graph, sink=log) as launcher:
+        launcher.start()
+        with Conductor() as conductor:
+            conductor.wait_until_wired(recorded, timeout_s=60.0)
+            conductor.run_program(PROGRAM)
+            conductor.start_simulator()
+            conductor.wait_for(lambda: conductor.plc is not None and conductor.plc.thrust_n == 5000.0
+                               and rig_s(conductor.plc) > 9.0, 60.0, "the cut at 5000 N")
+            pressed_at_s = rig_s(conductor.plc)
+            conductor.estop()
+            conductor.wait_for(lambda: conductor.plc.mode == Mode.ESTOP and conductor.plc.speed_rpm == 0.0
+                               and rig_s(conductor.plc) > pressed_at_s + 3.0, 60.0, "the e-stop ramp")
+            conductor.stop_simulator()
+            conductor.wait_until_drained(timeout_s=60.0)
+        assert launcher.shutdown() == 0, (out / "graph.log").read_text()[-3000:]
+    return load_run(out / "bag"), pressed_at_s
+
+
+def test_the_bag_records_the_estop_latch_and_the_abandoned_program(estop_bag):
+    run, pressed_at_s = estop_bag
+    t_s = run.plc.stamps_ns / 1e9
+    mode = run.plc.values["mode"]
+    first = int(np.argmax(mode == Mode.ESTOP))
+    assert mode[first] == Mode.ESTOP and t_s[first] >= pressed_at_s
+    assert np.all(mode[first:] == Mode.ESTOP)              # latched to the end
+    assert np.all(np.isin(mode[:first], (Mode.IDLE, Mode.RUNNING))) and mode[first - 1] == Mode.RUNNING
+    assert run.plc.values["thrust_setpoint_n"][first] == 0.0
+    step = run.plc.values["program_step"]
+    assert step[first - 1] == 1 and np.all(step[first:] == 0)   # the cut step, then no program
+
+
+def test_thrust_ramps_to_zero_at_the_estop_rate(estop_bag):
+    run, _ = estop_bag
+    t_s = run.plc.stamps_ns / 1e9
+    thrust = run.plc.values["thrust_n"]
+    first = int(np.argmax(run.plc.values["mode"] == Mode.ESTOP))
+    assert thrust[first - 1] == 5000.0
+    falling = np.flatnonzero((t_s >= t_s[first]) & (thrust > 0.0))
+    slope = np.diff(thrust[falling]) / np.diff(t_s[falling])
+    assert np.allclose(slope, -ESTOP_RAMP_N_PER_S, rtol=1e-6)
+    zero_at = t_s[falling[-1] + 1]
+    assert zero_at - t_s[first - 1] == pytest.approx(5000.0 / ESTOP_RAMP_N_PER_S, abs=0.051)
+    assert np.all(thrust[falling[-1] + 1:] == 0.0)
+    # the simulator followed: the bearing's radial load fell with the PLC's thrust
+    load = np.interp(t_s[falling[-1] + 2], run.bearing.stamps_ns / 1e9, run.bearing.values["radial_load_n"])
+    assert load == 0.0

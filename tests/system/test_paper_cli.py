@@ -1,0 +1,51 @@
+"""System test: `tbm-rig experiment paper` end to end on a shortened temperature test."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+pytest.importorskip("rclpy")
+
+from tbm_rig_ros.analysis import load_run  # noqa: E402
+from tbm_rig_ros.analysis.holds import find_holds  # noqa: E402
+from waiting import ChildProcess  # noqa: E402
+
+pytestmark = pytest.mark.system
+
+
+@pytest.fixture(scope="module")
+def paper_run(tmp_path_factory):
+    from conftest import unique_domain_id
+    out = tmp_path_factory.mktemp("paper") / "out"
+    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    child = ChildProcess.python("-m", "tbm_rig_ros.cli", "experiment", "paper", "--out", str(out),
+                                "--runs", "temperature", "--scale", "0.02", env=env)
+    try:
+        child.proc.wait(timeout=240)
+    finally:
+        child.stop()
+    assert child.proc.returncode == 0, child.output()
+    return out, child.output()
+
+
+def test_one_bag_per_run_with_only_the_probe(paper_run):
+    out, _ = paper_run
+    run = load_run(out / "temperature" / "bag")
+    assert not run.accel and "/rig/bearing/vibration" not in run.stats
+    assert list(run.temperature) == ["/rig/sensors/thermo_body/temperature"]
+    holds = find_holds(run.plc)
+    assert [round(h.radial_load_n) for h in holds] == [2000, 3000, 4000, 5000, 6000, 7000, 8000]
+    probe = run.stats["/rig/sensors/thermo_body/temperature"]
+    assert probe.sequence_gaps == 0 and probe.count >= 7 * 60 + 6 * 144
+
+
+def test_progress_lines_and_a_self_contained_report(paper_run):
+    out, output = paper_run
+    assert "[paper] run 1/1 temperature" in output and "wall" in output
+    assert "[paper] done in" in output
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert "data:image/png;base64," in html and "Fig. 16" in html
+    assert "<img src=\"http" not in html and "<link" not in html
+    assert (out / "tables" / "comparison.csv").stat().st_size > 0
