@@ -89,20 +89,30 @@ def _benettin(config: DynamicsConfig, seed: int = 0) -> float:
 def stability(rig: RigParameters) -> tuple[list[StabilityRow], list[Figure]]:
     rows, figures = [], []
     for speed in FIG12_SPEEDS_RPM:
-        config = DynamicsConfig(FIG12_LOAD_N, speed, FIG12_INTERFERENCE_UM, rig=rig, include_chipping=False)
-        duration = (SECTION_PERIODS + SKIP_PERIODS + 1) / config.roller_pass_hz
-        result = simulate(config, duration, Solver.TRANSIENT_FIXED)
-        if not result.success:
-            raise RuntimeError(f"{speed:g} rpm: {result.message}")
-        by_pass = _section_points(result, 1.0 / result.roller_pass_hz)
-        by_rev = _per_revolution_points(config)
-        lyap = _benettin(config)
-        verdict = nonlinear.classify_motion(by_pass, lyap, point_tol=POINT_TOL).value
-        rows.append(StabilityRow(speed, result.roller_pass_hz, nonlinear.count_distinct_points(by_pass, POINT_TOL),
-                                 nonlinear.count_distinct_points(by_rev, POINT_TOL),
-                                 lyap, verdict, PAPER_FIG12_CLAIM[speed]))
+        row, result, by_pass = deterministic_stability(rig, FIG12_LOAD_N, speed, FIG12_INTERFERENCE_UM,
+                                                       Solver.TRANSIENT_FIXED)
+        rows.append(row)
         figures.append(_phase_figure(speed, result, by_pass))
     return rows, figures
+
+
+def deterministic_stability(rig: RigParameters, load_n: float, speed_rpm: float, interference_um: float,
+                            solver: Solver = Solver.TRANSIENT_FIXED, per_revolution: bool = True):
+    """Poincaré points, Benettin exponent and motion class of the model under deterministic forcing
+    (no rock chipping) at one operating point: (StabilityRow, the simulation, its section points).
+    ``per_revolution=False`` skips the (slow) once-per-revolution section: its count is then 0."""
+    config = DynamicsConfig(load_n, speed_rpm, interference_um, rig=rig, include_chipping=False)
+    result = simulate(config, (SECTION_PERIODS + SKIP_PERIODS + 1) / config.roller_pass_hz, solver)
+    if not result.success:
+        raise RuntimeError(f"{speed_rpm:g} rpm: {result.message}")
+    by_pass = _section_points(result, 1.0 / result.roller_pass_hz)
+    by_rev = _per_revolution_points(config) if per_revolution else None
+    lyap = _benettin(config)
+    verdict = nonlinear.classify_motion(by_pass, lyap, point_tol=POINT_TOL).value
+    row = StabilityRow(speed_rpm, result.roller_pass_hz, nonlinear.count_distinct_points(by_pass, POINT_TOL),
+                       0 if by_rev is None else nonlinear.count_distinct_points(by_rev, POINT_TOL), lyap, verdict,
+                       PAPER_FIG12_CLAIM.get(speed_rpm, ""))
+    return row, result, by_pass
 
 
 def bifurcation(rig: RigParameters) -> tuple[list[tuple[float, np.ndarray]], Figure]:

@@ -204,4 +204,5 @@ def _sweep(report: PaperReport, bags: list[BagSummary], say: Progress) -> None:
             measured = stab.stability_of(case.measured, case.hold.speed_rpm)
             model = stab.stability_of(case.model[AS_RECORDED.label], case.hold.speed_rpm)
             report.rows += stab.stability_rows(b.name, case.hold, topic, measured, model)
+            report.rows += stab.deterministic_rows(b.name, case.hold, run_parameters(b.run, 20000.0))
             report.figures.append(stab.phase_figure(case.hold, topic, case.measured, measured, model))

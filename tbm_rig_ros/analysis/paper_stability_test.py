@@ -91,6 +91,25 @@ def stability_rows(bag: str, hold: Hold, topic: str, measured: Stability, model:
     ]
 
 
+def deterministic_rows(bag: str, hold: Hold, rig) -> list[PaperRow]:
+    """The model under deterministic forcing (no chipping, fast solver) at the hold's operating
+    point: the classification the paper's Fig. 12 makes of its own simulation."""
+    from tbm_rig_ros.analysis.paper_dynamics import deterministic_stability
+    from tbm_rig_ros.model.dynamics import Solver
+    row, _, _ = deterministic_stability(rig, hold.radial_load_n, hold.speed_rpm, hold.interference_um, Solver.FAST,
+                                        per_revolution=False)
+    claim = PAPER_FIG12_CLAIM.get(round(hold.speed_rpm))
+    common = dict(section="stability", bag=bag, operating_point=hold.label, measured=None,
+                  model_variant="model, deterministic forcing (no rock chipping), fast solver")
+    return [
+        PaperRow(figure="Fig. 12", quantity="motion class of the deterministic model", unit="",
+                 model=row.verdict, paper=claim, paper_ref="Fig. 12 / Sec. 3.3, paper's simulation" if claim else "",
+                 note=f"{row.points_per_roller_pass} distinct point(s) per roller pass", **common),
+        PaperRow(figure="Fig. 12", quantity="largest Lyapunov exponent of the deterministic model (Benettin)",
+                 unit="1/s", model=float(row.lyapunov_per_s), **common),
+    ]
+
+
 def phase_figure(hold: Hold, topic: str, signal: HoldSignal, measured: Stability, model: Stability) -> Figure:
     a, dadt = nonlinear.phase_trajectory(signal.samples_mps2, signal.sample_rate_hz)
     n = min(a.size, int(signal.sample_rate_hz / OrderBase.ROLLER_PASS.frequency_hz(hold.speed_rpm)) * 3)

@@ -236,3 +236,16 @@ def test_sample_bag_end_to_end(tmp_path):
     assert {r.figure for r in report.rows if r.section == "vibration"} >= {"Fig. 13a", "Fig. 13b", "Fig. 17b"}
     assert (tmp_path / "out" / "report.html").stat().st_size > 10_000
     assert (tmp_path / "out" / "tables" / "comparison.csv").read_text().startswith("section,figure,quantity")
+
+
+def test_deterministic_model_rows_pin_the_disagreement_with_fig12_at_30rpm():
+    """Measured: the model under deterministic forcing is periodic at 30 rpm (one point per roller
+    pass, negative Benettin exponent ≈ −31 1/s); the paper claims chaos there."""
+    from tbm_rig_ros.analysis.holds import Hold
+    from tbm_rig_ros.analysis.paper_stability_test import deterministic_rows
+    from tbm_rig_ros.model import profile_parameters
+    hold = Hold(0, 10_000_000_000, 5000.0, 30.0, 30.0, 3)
+    cls, lyap = deterministic_rows("sweep", hold, profile_parameters("physical"))
+    assert (cls.model, cls.paper) == ("periodic", "chaotic")
+    assert cls.note.startswith("1 distinct point(s) per roller pass")
+    assert lyap.model == pytest.approx(-31.3, abs=1.0)
