@@ -103,7 +103,9 @@ class PlayerNode(Node):
         bag_topics = self.reader.topics
         try:
             wanted = [t for t in p["topics"] if t]
-            recorded_clock = p["clock"] and rig_topics.CLOCK in bag_topics
+            # an empty recorded /clock (e.g. a wall-clock run's) counts as none: synthesise it
+            recorded_clock = p["clock"] and rig_topics.CLOCK in bag_topics \
+                and bag_topics[rig_topics.CLOCK].message_count > 0
             if recorded_clock and wanted and rig_topics.CLOCK not in wanted:
                 wanted.append(rig_topics.CLOCK)
             self.topics = play.select_topics(bag_topics, wanted)
