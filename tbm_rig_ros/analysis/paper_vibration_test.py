@@ -116,13 +116,20 @@ def figures(cases: list[VibrationCase]) -> list[Figure]:
 
 
 def _peak_figure(cases: list[VibrationCase]) -> Figure:
-    x = np.array([c.hold.interference_um for c in cases])
-    curves = [Curve("measured", x, np.array([spectra.peak(c.measured.samples_mps2) for c in cases]), "s")]
-    for label in VARIANT_NAMES:
-        with_label = [c for c in cases if label in c.model]
-        if with_label:
-            curves.append(Curve(f"model {VARIANT_NAMES[label]}", np.array([c.hold.interference_um for c in with_label]),
-                                np.array([spectra.peak(c.model[label].samples_mps2) for c in with_label]), "^"))
+    """Peak per hold, one series per sensor (seat X squares/triangles, disc Y diamonds/crosses)."""
+    curves = []
+    for topic, (meas_marker, model_marker) in zip(sorted({c.topic for c in cases}), (("s", "^"), ("D", "x"))):
+        mine = [c for c in cases if c.topic == topic]
+        sensor = topic.split("/")[-2]
+        curves.append(Curve(f"measured {sensor}", np.array([c.hold.interference_um for c in mine]),
+                            np.array([spectra.peak(c.measured.samples_mps2) for c in mine]), meas_marker))
+        for label in VARIANT_NAMES:
+            with_label = [c for c in mine if label in c.model]
+            if with_label:
+                curves.append(Curve(f"model {VARIANT_NAMES[label]} {sensor}",
+                                    np.array([c.hold.interference_um for c in with_label]),
+                                    np.array([spectra.peak(c.model[label].samples_mps2) for c in with_label]),
+                                    model_marker))
     paper = (Curve("paper (simulation), Fig. 13a", np.array(sorted(PAPER_FIG13_PEAK)),
                    np.array([PAPER_FIG13_PEAK[k] for k in sorted(PAPER_FIG13_PEAK)]), "o"),)
     return Figure("fig13_peak_vs_interference", "Fig. 13a analogue: peak acceleration (filtered) per hold",
