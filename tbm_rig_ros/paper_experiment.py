@@ -57,9 +57,13 @@ def run_paper(out_dir: Path, runs: tuple[str, ...] = RUNS, scale: float = 1.0,
         run_dir = Path(out_dir) / name
         run_dir.mkdir(parents=True, exist_ok=True)
         progress = _progress_printer(f"run {index + 1}/{len(programs)} {name}", program, started, out)
-        with (run_dir / "graph.log").open("w", encoding="utf-8") as log:
-            result = run_experiment(run_dir, program, sink=log, timeout_s=timeout_s, profile=profile,
-                                    progress=progress, step_s=STEP_S)
+        log_path = run_dir / "graph.log"
+        try:
+            with log_path.open("w", encoding="utf-8") as log:
+                result = run_experiment(run_dir, program, sink=log, timeout_s=timeout_s, profile=profile,
+                                        progress=progress, step_s=STEP_S)
+        except RuntimeError as exc:   # ExperimentError, or the conductor's timeouts
+            raise ExperimentError(f"run '{name}': {exc} (node output: {log_path})") from None
         results.append(RunResult(name, program, result.bag_path, result.wall_s))
         print(f"[paper] {name}: {program.duration_s / 3600:.2f} h of rig time in {result.wall_s:.1f} s wall "
               f"(×{program.duration_s / result.wall_s:.0f}); bag {result.bag_path}", file=out, flush=True)
