@@ -45,3 +45,26 @@ def test_remapped_node_name_namespace_and_params_file(ros_env, ros_probe, tmp_pa
                    "node /bench/plc_b in the graph", spin)
         wait_until(lambda: bool(states), 20, "a PLC state", spin)
         assert states[-1].interference_um == 25.0
+
+
+def test_run_program_refuses_an_invalid_program_before_anything_moves(ros_env, ros_probe):
+    from tbm_rig_msgs.srv import RunProgram
+    node, spin = ros_probe
+    states: list[PlcState] = []
+    node.create_subscription(PlcState, "/rig/plc/state", states.append, 10)
+    bad = ("name: bad\nsteps:\n  - {name: load, thrust_n: 5000, speed_rpm: 20, duration_s: 60}\n"
+           "  - {name: set-up-35um, thrust_n: 0, speed_rpm: 20, interference_um: 35, duration_s: 10}\n")
+    with ChildProcess.python("-m", "tbm_rig_ros.nodes.plc", "--ros-args", "-p", "use_sim_time:=false",
+                             env=ros_env) as plc:
+        client = node.create_client(RunProgram, "/plc/run_program")
+        wait_until(client.service_is_ready, 20, "service /plc/run_program", spin)
+        future = client.call_async(RunProgram.Request(program_yaml=bad))
+        wait_until(future.done, 20, "reply of /plc/run_program", spin)
+        reply = future.result()
+        assert not reply.accepted
+        assert "step 1 (set-up-35um): interference_um set-up needs the cutter stopped and unloaded" in reply.message
+        count = len(states)
+        wait_until(lambda: len(states) >= count + 5, 20, "more PLC states", spin)
+        assert all(s.mode == PlcState.MODE_IDLE and s.thrust_n == 0.0 and s.speed_rpm == 0.0
+                   and s.program_name == "" for s in states)
+        assert plc.proc.poll() is None
