@@ -45,7 +45,8 @@ def default_domain_id() -> int:
     return int(os.environ.get("ROS_DOMAIN_ID", 100 + os.getpid() % 100))
 
 
-SENSOR_MODULES = {"tbm_rig_ros.nodes.dh5980": "accel", "tbm_rig_ros.nodes.thermo": "temperature"}
+DH5980_MODULE, THERMO_MODULE = "tbm_rig_ros.nodes.dh5980", "tbm_rig_ros.nodes.thermo"
+SENSOR_MODULES = {DH5980_MODULE: "accel", THERMO_MODULE: "temperature"}  # module → topic leaf
 THERMAL_ONLY_STEP_S = 1.0  # simulator step when no accelerometer is read (thermal model only)
 
 
@@ -69,7 +70,7 @@ def select_sensors(graph: GraphSpec, sensors: tuple[str, ...]) -> GraphSpec:
     absent = [n for n in graph.nodes if n.module in SENSOR_MODULES and n.name not in sensors]
     graph = graph.without([n.name for n in absent])
     dropped = {f"/rig/sensors/{n.name}/{SENSOR_MODULES[n.module]}" for n in absent}
-    if not any(n.module == "tbm_rig_ros.nodes.dh5980" for n in graph.nodes):
+    if not any(n.module == DH5980_MODULE for n in graph.nodes):
         dropped.add("/rig/bearing/vibration")
         graph = graph.with_parameters("bearing_sim", {"vibration": False, "step_sec": THERMAL_ONLY_STEP_S})
     if not dropped or "recorder" not in graph.node_names:
@@ -82,9 +83,9 @@ def _start_gate(graph: GraphSpec) -> dict[str, int]:
     """How many readers of the simulator's output the graph has: the simulator waits for all."""
     recorded = set(_recorded_topics(graph))
     modules = [n.module for n in graph.nodes]
-    return {"min_vibration_subscribers": modules.count("tbm_rig_ros.nodes.dh5980")
+    return {"min_vibration_subscribers": modules.count(DH5980_MODULE)
             + ("/rig/bearing/vibration" in recorded),
-            "min_state_subscribers": modules.count("tbm_rig_ros.nodes.thermo")
+            "min_state_subscribers": modules.count(THERMO_MODULE)
             + ("/rig/bearing/state" in recorded)}
 
 

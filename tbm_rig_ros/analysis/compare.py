@@ -18,6 +18,7 @@ import numpy as np
 from tbm_rig_ros.analysis import signals
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.recorded import AccelSeries, RecordedRun, load_run
+from tbm_rig_ros.analysis.replay import dh5980_band
 from tbm_rig_ros.model import (
     OperatingPoint,
     Profile,
@@ -27,7 +28,6 @@ from tbm_rig_ros.model import (
     predict_steady,
     profile_parameters,
 )
-from tbm_rig_ros.sensors import Dh5980, Dh5980Config
 
 REPLAY_STEP_S = 0.05
 REPLAY_SEED = 1  # the simulator's default seed is 0
@@ -156,10 +156,7 @@ def _model_in_band(replay: Replay, acc: AccelSeries, window: tuple[int, int]) ->
     if acc.mount not in channels:
         raise AnalysisError(f"{acc.topic}: header.frame_id {acc.mount!r} names no mount point; "
                             f"expected one of {sorted(channels)}")
-    channel = channels[acc.mount]
-    sensor = Dh5980(Dh5980Config(source_rate_hz=replay.sample_rate_hz, sample_rate_hz=acc.sample_rate_hz,
-                                 gain_error_limit=0.0, noise_rms_mps2=0.0))
-    filtered, _ = sensor.measure(channel)
+    filtered = dh5980_band(channels[acc.mount], replay.sample_rate_hz, acc.sample_rate_hz)
     t_ns = replay.accel_start_ns + (np.arange(filtered.size) * 1e9 / acc.sample_rate_hz).astype(np.int64)
     return filtered[(t_ns >= window[0]) & (t_ns < window[1])]
 

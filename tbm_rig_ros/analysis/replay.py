@@ -11,7 +11,7 @@ change switched off (`thermal_fit_change=False`: shaft and cone levers at the sm
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -48,14 +48,17 @@ class ModelReplay:
     seat_x_mps2: np.ndarray
     disc_y_mps2: np.ndarray
     sample_rate_hz: float
+    _in_band: dict[str, np.ndarray] = field(default_factory=dict, repr=False, compare=False)
 
     def temperature_at(self, node: str, stamps_ns: np.ndarray) -> np.ndarray:
         return np.interp(stamps_ns, self.stamps_ns, self.temperatures_c[node])
 
     def channel_between(self, mount: str, start_ns: int, end_ns: int) -> np.ndarray:
         """Vibration of a mount (seat_x / disc_y) in the DH5980's nominal band, [start, end)."""
-        channel = {"seat_x": self.seat_x_mps2, "disc_y": self.disc_y_mps2}[mount]
-        band = dh5980_band(channel, self.sample_rate_hz, self.sample_rate_hz)
+        if mount not in self._in_band:   # filtered once per mount, not once per hold
+            channel = {"seat_x": self.seat_x_mps2, "disc_y": self.disc_y_mps2}[mount]
+            self._in_band[mount] = dh5980_band(channel, self.sample_rate_hz, self.sample_rate_hz)
+        band = self._in_band[mount]
         t_ns = self.start_ns + (np.arange(band.size) * 1e9 / self.sample_rate_hz).astype(np.int64)
         return band[(t_ns >= start_ns) & (t_ns < end_ns)]
 

@@ -36,7 +36,8 @@ from mcap.records import (
     SummaryOffset,
 )
 
-MAGIC = b"\x89MCAP0\r\n"
+from ._mcapfile import MAGIC
+
 _MESSAGE_HEAD = struct.Struct("<BQHIQQ")   # opcode, length, channel, sequence, log, publish
 _MESSAGE_FIELDS = 2 + 4 + 8 + 8
 _CHUNK_HEAD = struct.Struct("<BQQQQI")     # opcode, length, start, end, uncompressed size, crc
