@@ -81,3 +81,19 @@ class ChildProcess:
 
     def __exit__(self, *exc) -> None:
         self.stop()
+
+
+def run_tbm_rig(*args: str, timeout_s: float = 180.0) -> str:
+    """`python -m tbm_rig_ros.cli ARGS` in a ROS domain of its own (localhost) to completion;
+    its output. Fails with the output if it exits non-zero; the process group never outlives it."""
+    import os
+
+    from conftest import unique_domain_id
+    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    child = ChildProcess.python("-m", "tbm_rig_ros.cli", *args, env=env)
+    try:
+        child.proc.wait(timeout=timeout_s)
+    finally:
+        child.stop()
+    assert child.proc.returncode == 0, child.output()
+    return child.output()

@@ -17,7 +17,7 @@ from rosbags.highlevel import AnyReader  # noqa: E402
 
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.bag import BagReader  # noqa: E402
-from waiting import ChildProcess  # noqa: E402
+from waiting import run_tbm_rig  # noqa: E402
 
 pytestmark = pytest.mark.system
 
@@ -43,21 +43,11 @@ STEP_NS = 50_000_000  # bearing_sim step_sec default
 
 @pytest.fixture(scope="module")
 def experiment(tmp_path_factory):
-    import os
-    from conftest import unique_domain_id
     out = tmp_path_factory.mktemp("experiment")
     program = out / "program.yaml"
     program.write_text(PROGRAM)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain_id()),
-               ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    child = ChildProcess.python("-m", "tbm_rig_ros.cli", "experiment", "--out", str(out / "run"),
-                                "--program", str(program), "--timeout-s", "120", env=env)
-    try:
-        child.proc.wait(timeout=180)
-    finally:
-        child.stop()
-    assert child.proc.returncode == 0, child.output()
-    return out / "run" / "bag", child.output()
+    output = run_tbm_rig("experiment", "--out", str(out / "run"), "--program", str(program), "--timeout-s", "120")
+    return out / "run" / "bag", output
 
 
 def test_every_topic_was_recorded_with_its_type(experiment):

@@ -3,8 +3,6 @@ recorder itself loses nothing, and the analyser reports the gaps."""
 
 from __future__ import annotations
 
-import os
-
 import pytest
 import yaml
 
@@ -13,7 +11,7 @@ pytest.importorskip("rclpy")
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.analysis.paper_report import build_paper_report  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH  # noqa: E402
-from waiting import ChildProcess  # noqa: E402
+from waiting import run_tbm_rig  # noqa: E402
 
 pytestmark = pytest.mark.system
 
@@ -30,7 +28,6 @@ LOSS = 0.2
 
 @pytest.fixture(scope="module")
 def lossy_bag(tmp_path_factory):
-    from conftest import unique_domain_id
     out = tmp_path_factory.mktemp("loss")
     graph = yaml.safe_load(DEFAULT_GRAPH.read_text())
     for node in graph["nodes"]:
@@ -38,15 +35,8 @@ def lossy_bag(tmp_path_factory):
             node["parameters"]["packet_loss"] = LOSS
     (out / "graph.yaml").write_text(yaml.safe_dump(graph))
     (out / "program.yaml").write_text(PROGRAM)
-    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    child = ChildProcess.python("-m", "tbm_rig_ros.cli", "experiment", "--out", str(out / "run"),
-                                "--graph", str(out / "graph.yaml"), "--program", str(out / "program.yaml"),
-                                env=env)
-    try:
-        child.proc.wait(timeout=180)
-    finally:
-        child.stop()
-    assert child.proc.returncode == 0, child.output()
+    run_tbm_rig("experiment", "--out", str(out / "run"), "--graph", str(out / "graph.yaml"),
+                "--program", str(out / "program.yaml"))
     return out / "run" / "bag"
 
 

@@ -2,32 +2,23 @@
 
 from __future__ import annotations
 
-import os
-
 import pytest
 
 pytest.importorskip("rclpy")
 
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.analysis.holds import find_holds  # noqa: E402
-from waiting import ChildProcess  # noqa: E402
+from waiting import run_tbm_rig  # noqa: E402
 
 pytestmark = pytest.mark.system
 
 
 @pytest.fixture(scope="module")
 def paper_run(tmp_path_factory):
-    from conftest import unique_domain_id
     out = tmp_path_factory.mktemp("paper") / "out"
-    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    child = ChildProcess.python("-m", "tbm_rig_ros.cli", "experiment", "paper", "--out", str(out),
-                                "--runs", "temperature", "--scale", "0.02", env=env)
-    try:
-        child.proc.wait(timeout=240)
-    finally:
-        child.stop()
-    assert child.proc.returncode == 0, child.output()
-    return out, child.output()
+    output = run_tbm_rig("experiment", "paper", "--out", str(out), "--runs", "temperature", "--scale", "0.02",
+                         timeout_s=240)
+    return out, output
 
 
 def test_one_bag_per_run_with_only_the_probe(paper_run):
