@@ -107,14 +107,13 @@ def _quoted(value: str) -> str:
 
 
 def run(args: argparse.Namespace, extra_ros_args: list[str] | None = None) -> int:
-    from tbm_rig_ros.nodes.recorder import RecorderNode
-    from tbm_rig_ros.nodes.runtime import run_node
+    from tbm_rig_ros.nodes import recorder
     try:
         ros_args = ros_arguments(args)
     except ValueError as exc:
         print(f"{_PROG}: {exc}")
         return 2
-    return run_node(RecorderNode, ["tbm-rig-record", *ros_args, *(extra_ros_args or [])])
+    return recorder.main(["tbm-rig-record", *ros_args, *(extra_ros_args or [])])
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -137,13 +137,3 @@ def parse_custom_data(pairs: list[str]) -> dict[str, str]:
             raise SelectionError(f"custom_data entry {pair!r} is not key=value")
         out[key.strip()] = value.strip()
     return out
-
-
-def accounting_custom_data(counts: Mapping[str, tuple[int, int, int]]) -> dict[str, str]:
-    """{topic: (received, written, lost)} → metadata custom_data keys `recorder.<what>.<topic>`."""
-    out = {}
-    for topic, (received, written, lost) in sorted(counts.items()):
-        out[f"recorder.received.{topic}"] = str(received)
-        out[f"recorder.written.{topic}"] = str(written)
-        out[f"recorder.lost.{topic}"] = str(lost)
-    return out

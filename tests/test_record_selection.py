@@ -47,12 +47,10 @@ def test_bad_qos_overrides_are_refused(data, match):
         sel.parse_qos_overrides(data)
 
 
-def test_custom_data_and_accounting_keys():
+def test_custom_data_pairs():
     assert sel.parse_custom_data(["a=1", "", "b = x=y"]) == {"a": "1", "b": "x=y"}
     with pytest.raises(sel.SelectionError, match="'nokey'"):
         sel.parse_custom_data(["nokey"])
-    assert sel.accounting_custom_data({"/t": (3, 3, 1)}) == {
-        "recorder.received./t": "3", "recorder.written./t": "3", "recorder.lost./t": "1"}
 
 
 def test_cli_maps_options_to_node_parameters():

@@ -11,6 +11,16 @@ Layout: Header; Schema and Channel records in the data section as they are regis
 chunks, so a file cut short still declares them before their messages); Chunk + its
 MessageIndex records; Metadata; DataEnd; summary (schemas, channels, statistics, chunk indexes,
 metadata indexes, summary offsets); Footer.
+
+Chunks end at `chunk_size` bytes of records. A `flush()` before that does not end an uncompressed
+chunk: it writes the chunk as it is so far as the file's last record (a complete, valid Chunk
+record; its MessageIndex records follow only when the chunk ends), and later flushes extend it in
+place. The file only ever grows at its end, apart from one patch: the new message records are
+appended after the records already on disk, then the chunk's fixed-size head (length, end time,
+size, CRC: one write of 49 bytes) is patched to cover them. A SIGKILL between those steps leaves
+the previous version of the chunk intact, followed by whole Message records and at most one cut
+one; `bag recover` keeps the chunk and the whole records. A compressed chunk cannot grow in place,
+so there a flush ends it (chunks are then as large as one flush period's data).
 """
 
 from __future__ import annotations
@@ -57,20 +67,26 @@ def _compressor(compression: str):
 
 
 class _Chunk:
-    """The messages of the chunk being built: payload pieces, index and time range."""
+    """The chunk being built: records not yet on disk, index, time range and CRC of all records."""
 
     def __init__(self) -> None:
-        self.pieces: list[bytes] = []
-        self.size = 0
+        self.pieces: list[bytes] = []     # record bytes not yet written to the file
+        self.size = 0                     # bytes of all records (on disk or not)
+        self.disk_size = 0                # bytes of records already in the file
+        self.disk_offset: int | None = None  # where the chunk record starts, once written
         self.crc = 0
         self.start = 0
         self.end = 0
         self.indexes: dict[int, list[tuple[int, int]]] = {}
 
+    @property
+    def empty(self) -> bool:
+        return self.size == 0
+
     def add(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
         head = _MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence,
                                   log_time, publish_time)
-        if self.pieces:
+        if self.size:
             self.start, self.end = min(self.start, log_time), max(self.end, log_time)
         else:
             self.start = self.end = log_time
@@ -83,7 +99,7 @@ class _Chunk:
 class LeanWriter:
     """Drop-in for the part of mcap.writer.Writer that BagWriter uses (chunked, indexed)."""
 
-    def __init__(self, stream: BinaryIO, chunk_size: int = 1 << 20, compression: str = "") -> None:
+    def __init__(self, stream: BinaryIO, chunk_size: int = 786_432, compression: str = "") -> None:
         self._stream = stream
         self._chunk_size = chunk_size
         self._compression = compression
@@ -99,7 +115,11 @@ class LeanWriter:
                                  channel_message_counts=defaultdict(int))
 
     def _write_record(self, record) -> int:
-        """Write one record at the end of the file; return its offset."""
+        """Write one record at the end of the file; return its offset.
+
+        A chunk already (provisionally) on disk is ended first: it must stay the file's tail."""
+        if self._chunk.disk_offset is not None:
+            self._end_chunk()
         builder = RecordBuilder()
         record.write(builder)
         offset = self._stream.tell()
@@ -141,21 +161,45 @@ class LeanWriter:
             self._end_chunk()
 
     def _end_chunk(self) -> None:
-        chunk, self._chunk = self._chunk, _Chunk()
-        if not chunk.pieces:
+        """Write the chunk in its final form with its message indexes; start a new one."""
+        if self._chunk.empty:
             return
+        records_size = self._write_chunk()
+        self._chunk_indexes.append(self._write_message_indexes(self._chunk, records_size))
         self._stats.chunk_count += 1
-        pieces = chunk.pieces
+        self._chunk = _Chunk()
+
+    def _write_chunk(self) -> int:
+        """Write the chunk as it is now at its offset (the file's tail); its records' size."""
+        chunk, stream = self._chunk, self._stream
+        if chunk.disk_offset is None:
+            chunk.disk_offset = stream.tell()
         if self._compress is not None:
-            pieces = [self._compress(b"".join(pieces))]
-        records_size = sum(map(len, pieces))
+            records = self._compress(b"".join(chunk.pieces))
+            head = self._chunk_head(chunk, len(records))
+            stream.seek(chunk.disk_offset)
+            stream.write(head)
+            stream.write(records)
+            records_size = len(records)
+        else:
+            records_size = chunk.size
+            head = self._chunk_head(chunk, records_size)
+            records_start = chunk.disk_offset + len(head)
+            stream.seek(records_start + chunk.disk_size)  # new records after those on disk ...
+            stream.writelines(chunk.pieces)
+            stream.seek(chunk.disk_offset)                 # ... then the head that covers them
+            stream.write(head)
+            stream.seek(records_start + records_size)
+            chunk.pieces, chunk.disk_size = [], chunk.size
+        return records_size
+
+    def _chunk_head(self, chunk: _Chunk, records_size: int) -> bytes:
         name = self._compression.encode()
         length = 8 + 8 + 8 + 4 + 4 + len(name) + 8 + records_size
-        start_offset = self._stream.tell()
-        self._stream.write(_CHUNK_HEAD.pack(Opcode.CHUNK, length, chunk.start, chunk.end, chunk.size,
-                                            chunk.crc) + struct.pack("<I", len(name)) + name
-                           + struct.pack("<Q", records_size))
-        self._stream.writelines(pieces)
+        return (_CHUNK_HEAD.pack(Opcode.CHUNK, length, chunk.start, chunk.end, chunk.size, chunk.crc)
+                + struct.pack("<I", len(name)) + name + struct.pack("<Q", records_size))
+
+    def _write_message_indexes(self, chunk: _Chunk, records_size: int) -> ChunkIndex:
         index_start = self._stream.tell()
         builder = RecordBuilder()
         offsets = {}
@@ -163,15 +207,22 @@ class LeanWriter:
             offsets[channel_id] = index_start + builder.count
             MessageIndex(channel_id=channel_id, records=records).write(builder)
         self._stream.write(builder.end())
-        self._chunk_indexes.append(ChunkIndex(
-            message_start_time=chunk.start, message_end_time=chunk.end, chunk_start_offset=start_offset,
-            chunk_length=index_start - start_offset, message_index_offsets=offsets,
-            message_index_length=self._stream.tell() - index_start, compression=self._compression,
-            compressed_size=records_size, uncompressed_size=chunk.size))
+        assert chunk.disk_offset is not None
+        return ChunkIndex(
+            message_start_time=chunk.start, message_end_time=chunk.end,
+            chunk_start_offset=chunk.disk_offset, chunk_length=index_start - chunk.disk_offset,
+            message_index_offsets=offsets, message_index_length=self._stream.tell() - index_start,
+            compression=self._compression, compressed_size=records_size,
+            uncompressed_size=chunk.size)
 
     def flush(self) -> None:
-        """End the chunk being built and hand the file buffer to the OS."""
-        self._end_chunk()
+        """Put every message added so far in the file and hand the file buffer to the OS.
+
+        An uncompressed chunk is written provisionally and keeps growing; a compressed one ends."""
+        if self._compress is not None:
+            self._end_chunk()
+        elif not self._chunk.empty:
+            self._write_chunk()
         self._stream.flush()
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:

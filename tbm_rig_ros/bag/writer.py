@@ -13,13 +13,19 @@ already holds ``max_bag_size_bytes`` or more, or when the message's log time is 
 ``max_bag_duration_ns`` after the current file's first message; every topic is registered
 again in the new file and metadata.yaml lists every file with its own times and count.
 
-Crash safety: the MCAP writer is flushed (chunk ended, file buffer written to the OS) after
-each topic's first message and whenever ``flush_period_ns`` of log time has passed since
-the last flush, and metadata.yaml is rewritten (atomically) at a flush at most once per
-METADATA_PERIOD_S of wall time (always by an explicit flush() and at close). A SIGKILL thus
-loses at most the messages of the last flush period; ``BagReader(dir, recover=True)``
-reads the rest. There is no destructor magic: call :meth:`BagWriter.close` (or use
-``with``), which writes the summary section and the final metadata.yaml.
+Chunking and crash safety. Chunks end at ``chunk_size`` bytes of records, by default
+CHUNK_SIZE_BYTES = 768 KiB, the default of mcap's C++ writer (``McapWriterOptions::chunkSize``)
+that rosbag2's MCAP storage plugin uses. On top of that, everything written is handed to the
+OS (the unfinished chunk written provisionally at the file's tail, see ``_mcapwriter``) at each
+topic's first message and whenever ``flush_period_ns`` of *wall* (monotonic) time has passed
+since the last flush with data pending: checked at every write and by :meth:`flush_if_due`,
+which a writer's owner calls from a wall-clock timer so that the bound holds after a burst
+followed by silence. So a SIGKILL loses at most the messages of the last flush period of wall
+time (plus what the owner's timer is late), whatever the traffic and whatever the log-time
+pace. metadata.yaml is rewritten (atomically) at an automatic flush at most once per
+METADATA_PERIOD_S of wall time (always by an explicit flush() and at close);
+``bag recover`` rebuilds it. There is no destructor magic: call :meth:`BagWriter.close`
+(or use ``with``), which writes the summary section and the final metadata.yaml.
 """
 
 from __future__ import annotations
@@ -54,6 +60,7 @@ LIBRARY = f"tbm_rig_ros.bag (lean chunk writer, mcap-python {_MCAP_VERSION} reco
 ROS_DISTRO = "jazzy"
 _COMPRESSION = {"none": "", "zstd": "zstd", "lz4": "lz4"}
 METADATA_PERIOD_S = 1.0  # wall time between metadata.yaml refreshes by automatic flushes
+CHUNK_SIZE_BYTES = 768 * 1024  # mcap C++ McapWriterOptions::chunkSize default (rosbag2's)
 _UINT32_LIMIT = 1 << 32
 _UINT64_LIMIT = 1 << 64
 _T = TypeVar("_T")
@@ -126,12 +133,14 @@ class BagWriter:
 
     def __init__(self, path: Path | str, *, search_paths: Sequence[Path] | None = None,
                  custom_data: Mapping[str, str] | None = None,
-                 flush_period_ns: int = 250_000_000, chunk_size: int = 1 << 20,
+                 flush_period_ns: int = 250_000_000, chunk_size: int = CHUNK_SIZE_BYTES,
                  compression: str = "none", max_bag_size_bytes: int = 0,
-                 max_bag_duration_ns: int = 0) -> None:
+                 max_bag_duration_ns: int = 0,
+                 monotonic_ns: Callable[[], int] = time.monotonic_ns) -> None:
         """Create ``path`` and its MCAP file and write a provisional metadata.yaml.
 
-        ``flush_period_ns`` (ns) of log time between flushes (0: after every message);
+        ``flush_period_ns`` (ns) of wall time between flushes (0: after every message), read
+        from ``monotonic_ns`` (a parameter so that tests can drive it);
         ``compression`` of MCAP chunks: "none" (rosbag2's default), "zstd" or "lz4";
         ``max_bag_size_bytes`` / ``max_bag_duration_ns`` (ns): split thresholds, 0 = never.
         The size counted is what the file holds on disk (completed chunks), so a file may
@@ -164,7 +173,9 @@ class BagWriter:
         self._schemas: dict[str, tuple[int, str]] = {}  # type -> (schema id, type hash)
         self._start_ns: int | None = None
         self._end_ns = 0
-        self._last_flush_ns: int | None = None
+        self._monotonic_ns = monotonic_ns
+        self._last_flush_ns = monotonic_ns()
+        self._pending = False  # messages written since the last flush
         self._last_metadata_s = time.monotonic()
         self._closed = False
         _prepare_directory(self.path)
@@ -277,6 +288,7 @@ class BagWriter:
                                                                            log_time_ns)
             self._end_ns = max(self._end_ns, log_time_ns)
             first_in_file = self._file.add(topic, log_time_ns)
+            self._pending = True
             if first_in_file or self._flush_due():
                 self._flush_locked(metadata=first_in_file or self._metadata_due())
 
@@ -310,9 +322,18 @@ class BagWriter:
         write_metadata(self.path, self._metadata())
 
     def _flush_due(self) -> bool:
-        """Whether flush_period_ns of log time has passed since the last flush."""
-        return self._last_flush_ns is None or \
-            self._end_ns - self._last_flush_ns >= self._flush_period_ns
+        """Whether messages are pending and flush_period_ns of wall time passed since the last
+        flush."""
+        return self._pending and \
+            self._monotonic_ns() - self._last_flush_ns >= self._flush_period_ns
+
+    def flush_if_due(self) -> bool:
+        """Flush if :meth:`_flush_due`; True if it did. For the owner's wall-clock timer."""
+        with self._lock:
+            if self._closed or not self._flush_due():
+                return False
+            self._flush_locked(metadata=self._metadata_due())
+            return True
 
     def update_custom_data(self, custom_data: Mapping[str, str]) -> None:
         """Add or replace custom data; it goes into the next metadata.yaml (flush or close)."""
@@ -329,7 +350,8 @@ class BagWriter:
     def _flush_locked(self, metadata: bool = True) -> None:
         """:meth:`flush` with the lock held; metadata.yaml only if ``metadata``."""
         self._mcap_call(self._mcap.flush)
-        self._last_flush_ns = self._end_ns
+        self._last_flush_ns = self._monotonic_ns()
+        self._pending = False
         if metadata:
             write_metadata(self.path, self._metadata())
             self._last_metadata_s = time.monotonic()

@@ -4,13 +4,24 @@ Topics are chosen by list, `all_topics`, `regex` and `exclude_regex` (see
 `tbm_rig_ros.record_selection`), and picked up when they appear. QoS follows the publishers
 (reliable only if every publisher is; transient-local likewise) unless `qos_overrides_path` names
 a rosbag2-style overrides YAML.
-Each message is written as received, with the DDS publication sequence number in the MCAP
-record's `sequence` field; a jump in that number counts as messages lost before the recorder.
-Received / written / lost per topic go to `/diagnostics` every `diagnostics_period_sec` (wall
-clock), into the closing summary and, at close, into the bag's custom data
-(`recorder.received./topic`, `recorder.written./topic`, `recorder.lost./topic`).
-SIGINT/SIGTERM close the bag. Splitting (`max_bag_size_bytes`, `max_bag_duration_sec`) is passed
-to BagWriter only if it supports it; otherwise a non-zero value is refused at start.
+
+Taking. Each ready subscription is drained by the recorder itself (`DrainingExecutor`), up to
+DRAIN_MAX messages per turn, through rcl's C API (`rcl_take`), which gives the publisher's GID
+beside its publication sequence number. Loss is a gap in one publisher's sequence
+(`tbm_rig_ros.record_accounting`); the number goes into the MCAP record's `sequence` field
+(mod 2**32). Received / written / lost / publishers per topic go to `/diagnostics` every
+`diagnostics_period_sec` (wall clock), into the closing summary and, at close, into the bag's
+custom data (`recorder.received./topic`, `recorder.written./topic`, `recorder.lost./topic`,
+`recorder.publishers./topic`).
+
+Flushing. A wall-clock timer (every flush_period_sec / FLUSH_TICKS) flushes the bag whenever
+flush_period_sec of wall time has passed since the last flush with data pending, so a SIGKILL
+loses at most ≈ flush_period_sec × (1 + 1/FLUSH_TICKS) of data plus one drain, whatever the
+traffic. Chunks end at 768 KiB (BagWriter's default).
+
+Stopping. SIGINT/SIGTERM end the spin between callbacks (`runtime.run_node`); then every
+subscription is drained once more, the counts go into the bag and the bag is closed. The exit
+code is 0 only if every message received was written.
 
 Executor: SingleThreadedExecutor. rclpy Jazzy's experimental EventsExecutor (PyPI wheels) never
 fired our timers (steady, system or ROS clock) and ignored SIGINT/SIGTERM, so discovery of late
@@ -29,19 +40,24 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rosgraph_msgs.msg import Clock
 from rclpy.clock import Clock as RclClock
 from rclpy.clock_type import ClockType
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from tbm_rig_ros import record_selection as sel
-from tbm_rig_ros.bag import BagWriter
+from tbm_rig_ros.bag import BagError, BagWriter
+from tbm_rig_ros.record_accounting import TopicCounts, accounting_custom_data, summary_table
 from tbm_rig_ros.nodes import topics
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import bag_qos_profiles
+from tbm_rig_ros.nodes.rcl_take import SerializedTaker
 from tbm_rig_ros.nodes.runtime import message_class, run_node
 
 
-DRAIN_MAX = 256  # messages taken per callback before timers and other topics get a turn
+DRAIN_MAX = 256  # messages taken per turn before timers and other topics get a turn
+FLUSH_TICKS = 5  # flush timer ticks per flush period
+_UINT32 = 1 << 32
 
 
 def _check_regex(value: str) -> None:
@@ -59,7 +75,8 @@ SPECS = [
     ParamSpec("exclude_regex", "^/(rosout|parameter_events)$", "topics not to record",
               check=_check_regex, read_only=True),
     ParamSpec("discovery_period_sec", 0.2, "how often to look for new topics (wall s)", 0.01, 60.0),
-    ParamSpec("flush_period_sec", 0.25, "bound on data lost if the recorder is killed (rig s)",
+    ParamSpec("flush_period_sec", 0.25, "wall time between flushes: bounds the data a SIGKILL "
+              "loses (wall s)",
               0.01, 60.0, read_only=True),
     ParamSpec("diagnostics_period_sec", 0.5, "period of /diagnostics (wall s)", 0.05, 60.0),
     ParamSpec("custom_data", [""], "key=value pairs stored in metadata.yaml", read_only=True),
@@ -81,18 +98,18 @@ def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
         raise ValueError(f"{name}={value!r} refused: allowed {', '.join(allowed)}")
 
 
-@dataclass
-class TopicCounts:
-    received: int = 0
-    written: int = 0
-    lost: int = 0
-    last_sequence: int | None = None
+class DrainingExecutor(SingleThreadedExecutor):
+    """A SingleThreadedExecutor that hands a ready subscription with a `drain` attribute to it
+    instead of taking one message itself: the recorder takes with the publisher's GID."""
 
-    def on_sequence(self, sequence: int | None) -> None:
-        if sequence is not None and self.last_sequence is not None and sequence > self.last_sequence + 1:
-            self.lost += sequence - self.last_sequence - 1
-        if sequence is not None:
-            self.last_sequence = sequence
+    def _take_subscription(self, sub):
+        drain = getattr(sub, "drain", None)
+        if drain is None:
+            return super()._take_subscription(sub)
+
+        async def _execute() -> None:
+            drain()
+        return _execute
 
 
 class RecorderNode(Node):
@@ -114,11 +131,15 @@ class RecorderNode(Node):
                                 flush_period_ns=round(p["flush_period_sec"] * 1e9),
                                 **_writer_options(p))
         self.counts: dict[str, TopicCounts] = {}
+        self.takers: dict[str, SerializedTaker] = {}
         self.subscriptions_by_topic = {}
+        self.write_failures = 0
         self.sim_time = self._own_sim_time()
         self.rig_now_ns = 0
+        self.now_ns = self._now_ns()
         wall = RclClock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(p["discovery_period_sec"], self._discover, clock=wall)
+        self.create_timer(p["flush_period_sec"] / FLUSH_TICKS, self._flush_if_due, clock=wall)
         self.diag_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, topics.STATUS_QOS)
         self.create_timer(p["diagnostics_period_sec"], self._publish_diagnostics, clock=wall)
         self._discover()
@@ -140,42 +161,42 @@ class RecorderNode(Node):
         self.writer.add_topic(topic, type_name, bag_qos_profiles(publishers))
         self.counts[topic] = TopicCounts()
         qos = _subscription_qos(publishers, self.qos_overrides.get(topic))
-        msg_type = message_class(type_name)
-        taker: list = []  # the subscription, once it exists: the callback drains it
-        subscription = self.create_subscription(msg_type, topic, self._callback(topic, taker), qos, raw=True)
-        taker.append(subscription)
+        subscription = self.create_subscription(message_class(type_name), topic, _never_called,
+                                                qos, raw=True)
+        taker = SerializedTaker(subscription)
+        self.takers[topic] = taker
+        subscription.drain = lambda: self._drain(topic, taker, DRAIN_MAX)
         self.subscriptions_by_topic[topic] = subscription
         self.get_logger().info(f"subscribed {topic} [{type_name}] "
                                f"{qos.reliability.name.lower()}/{qos.durability.name.lower()}")
 
-    def _callback(self, topic: str, taker: list):
-        """Write the message, then take and write what else is queued on the subscription (up to
-        DRAIN_MAX): one pass through the executor's wait set per burst instead of per message."""
-        counts = self.counts[topic]
-        writer = self.writer
-        now_ns = self._now_ns()
-
+    def _drain(self, topic: str, taker: SerializedTaker, limit: int | None) -> None:
+        """Take and write up to `limit` queued messages of `topic` (None: all there are)."""
+        counts, writer = self.counts[topic], self.writer
         is_clock = topic == topics.CLOCK and self.sim_time
-
-        def write(data: bytes, info: dict) -> None:
+        taken = 0
+        while limit is None or taken < limit:
+            message = taker.take()
+            if message is None:
+                return
+            taken += 1
             if is_clock:
-                self.rig_now_ns = clock_ns(data)
-            counts.received += 1
-            sequence = info.get("publication_sequence_number")
-            counts.on_sequence(sequence)
-            writer.write(topic, data, now_ns(), info.get("source_timestamp"), sequence or 0)
+                self.rig_now_ns = clock_ns(message.data)
+            counts.on_received(message.publisher_gid, message.sequence)
+            try:
+                writer.write(topic, message.data, self.now_ns(), message.source_timestamp_ns,
+                             message.sequence % _UINT32)
+            except BagError as exc:
+                self._report_write_failure(topic, exc)
+                continue
             counts.written += 1
 
-        def on_message(data: bytes, info: dict) -> None:
-            write(data, info)
-            subscription = taker[0]
-            with subscription.handle:
-                for _ in range(DRAIN_MAX):
-                    taken = subscription.handle.take_message(subscription.msg_type, True)
-                    if taken is None:
-                        return
-                    write(*taken)
-        return on_message
+    def _report_write_failure(self, topic: str, exc: BagError) -> None:
+        """A message that could not be written stays counted as received and not written."""
+        self.write_failures += 1
+        if self.write_failures <= 5 or self.write_failures % 1000 == 0:
+            self.get_logger().error(f"{topic}: message not written ({self.write_failures} so far): "
+                                    f"{exc}")
 
     def _own_sim_time(self) -> bool:
         """In sim time the recorder keeps its own rig clock from the raw /clock messages and turns
@@ -197,34 +218,45 @@ class RecorderNode(Node):
             return lambda: self.rig_now_ns
         return time.time_ns
 
+    def _flush_if_due(self) -> None:
+        try:
+            self.writer.flush_if_due()
+        except BagError as exc:
+            self.get_logger().error(f"flush failed: {exc}")
+
     def _publish_diagnostics(self) -> None:
         array_msg = DiagnosticArray()
         array_msg.header.stamp = self.get_clock().now().to_msg()
         for topic, c in sorted(self.counts.items()):
             status = DiagnosticStatus(name=f"recorder: {topic}", hardware_id=self.get_name())
-            status.level = DiagnosticStatus.WARN if c.lost else DiagnosticStatus.OK
-            status.message = f"{c.lost} lost" if c.lost else "ok"
+            status.level = DiagnosticStatus.WARN if c.lost or c.unwritten else DiagnosticStatus.OK
+            status.message = f"{c.lost} lost, {c.unwritten} not written" if c.lost or c.unwritten \
+                else "ok"
             matched = self.subscriptions_by_topic[topic].get_publisher_count()
             status.values = [KeyValue(key=k, value=str(v)) for k, v in
                              (("received", c.received), ("written", c.written), ("lost", c.lost),
-                              ("matched_publishers", matched))]
+                              ("publishers_seen", c.publishers), ("matched_publishers", matched))]
             array_msg.status.append(status)
         self.diag_pub.publish(array_msg)
 
-    def summary(self) -> str:
-        lines = [f"{'topic':40s} {'received':>9s} {'written':>9s} {'lost':>6s}"]
-        lines += [f"{t:40s} {c.received:9d} {c.written:9d} {c.lost:6d}" for t, c in sorted(self.counts.items())]
-        return "\n".join(lines)
-
-    def accounting(self) -> dict[str, str]:
-        return sel.accounting_custom_data({t: (c.received, c.written, c.lost)
-                                           for t, c in self.counts.items()})
-
-    def close(self) -> None:
-        self.writer.update_custom_data(self.accounting())
+    def close(self) -> int:
+        """Take what DDS still holds, then close the bag with its counts; 0 if all received
+        was written, else 1."""
+        for topic, taker in self.takers.items():
+            self._drain(topic, taker, None)
+            taker.close()
+        self.writer.update_custom_data(accounting_custom_data(self.counts))
         self.writer.close()
-        # the ROS context may already be shut down (SIGINT): print rather than log to /rosout
-        print(f"bag closed: {self.output}\n{self.summary()}", flush=True)
+        unwritten = sum(c.unwritten for c in self.counts.values())
+        # the ROS context may already be shut down: print rather than log to /rosout
+        print(f"bag closed: {self.output}\n{summary_table(self.counts)}", flush=True)
+        if unwritten:
+            print(f"recorder: {unwritten} messages received but not written", flush=True)
+        return 1 if unwritten else 0
+
+
+def _never_called(data: bytes) -> None:
+    raise AssertionError("the recorder's subscriptions are drained, not called back")
 
 
 def clock_ns(data: bytes) -> int:
@@ -255,7 +287,7 @@ def _writer_options(p: Parameters) -> dict:
 
 
 def main(args: list[str] | None = None) -> int:
-    return run_node(RecorderNode, args)
+    return run_node(RecorderNode, args, executor_factory=DrainingExecutor)
 
 
 if __name__ == "__main__":

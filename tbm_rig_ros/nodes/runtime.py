@@ -1,56 +1,100 @@
-"""Process entry for our nodes: init with the command line's `--ros-args`, spin, close cleanly."""
+"""Process entry for our nodes: init with the command line's `--ros-args`, spin, close cleanly.
+
+Signals. rclpy's own handlers shut the context down and then chain to Python's SIGINT handler,
+which raises KeyboardInterrupt at whatever line runs next: inside a subscription callback, between
+a bag write and its count, or inside a flush. Our nodes therefore install no rclpy handler. A
+SIGINT or SIGTERM only sets a stop flag and wakes the executor through a guard condition; the
+spin loop returns between callbacks, so a callback always runs to its end. Then the node's
+`close()` runs (the recorder drains and finalises its bag) and the process exits with
+`close()`'s code. A second signal during close is ignored: close is short and must finish.
+"""
 
 from __future__ import annotations
 
+import signal
 import sys
 from typing import Callable, Protocol
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+SPIN_SLICE_S = 0.1  # longest wait before the spin loop looks at the stop flag again
 
 
 class ClosableNode(Protocol):
-    def close(self) -> None: ...
+    def close(self) -> int | None: ...
+
+
+class StopFlag:
+    """Set by SIGINT/SIGTERM; wakes the executor so the spin loop ends between callbacks."""
+
+    def __init__(self) -> None:
+        self.signal_number: int | None = None
+        self._wake: Callable[[], None] | None = None
+
+    def install(self) -> None:
+        for number in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(number, self._on_signal)
+
+    def wake_with(self, wake: Callable[[], None]) -> None:
+        self._wake = wake
+
+    def _on_signal(self, number: int, _frame: object) -> None:
+        self.signal_number = number
+        if self._wake is not None:
+            self._wake()
+
+    @property
+    def set(self) -> bool:
+        return self.signal_number is not None
 
 
 def run_node(factory: Callable[[], Node], args: list[str] | None = None,
-             events_executor: bool = False) -> int:
+             executor_factory: Callable[[], SingleThreadedExecutor] = SingleThreadedExecutor) -> int:
     """Create the node from `factory` and spin it until SIGINT/SIGTERM; then call its `close()`.
 
     `args` defaults to `sys.argv`; `--ros-args ...` is parsed by rcl exactly as `ros2 run` does.
-    The events executor receives several times more messages per second (used by the recorder).
+    Returns `close()`'s exit code (0 when it returns None).
     """
-    rclpy.init(args=sys.argv if args is None else args)
+    stop = StopFlag()
+    stop.install()
+    rclpy.init(args=sys.argv if args is None else args,
+               signal_handler_options=SignalHandlerOptions.NO)
     node = None
+    code = 0
     try:
         node = factory()
-        executor = _executor(events_executor)
-        executor.add_node(node)
-        node.get_logger().info("ready")
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+        if not stop.set:
+            _spin(node, executor_factory(), stop)
+    except ExternalShutdownException:
         pass
-    except Exception:
-        if rclpy.ok():
-            raise
-        # SIGINT/SIGTERM arrived while the node was being built: rclpy shut the context down
-        # under us, and whatever the constructor touched next failed. That is a clean stop.
     finally:
-        if node is not None:
-            close = getattr(node, "close", None)
-            if close is not None:
-                close()
-            node.destroy_node()
+        code = _close(node)
         rclpy.try_shutdown()
-    return 0
+    return code
 
 
-def _executor(events: bool):
-    if events:
-        from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
-    return SingleThreadedExecutor()
+def _spin(node: Node, executor: SingleThreadedExecutor, stop: StopFlag) -> None:
+    executor.add_node(node)
+    wake = node.create_guard_condition(lambda: None)
+    stop.wake_with(wake.trigger)
+    node.get_logger().info("ready")
+    while not stop.set and rclpy.ok():
+        executor.spin_once(timeout_sec=SPIN_SLICE_S)
+    stop.wake_with(lambda: None)
+
+
+def _close(node: Node | None) -> int:
+    if node is None:
+        return 0
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.SIG_IGN)
+    close = getattr(node, "close", None)
+    code = close() if close is not None else None
+    node.destroy_node()
+    return int(code or 0)
 
 
 def stamp_to_ns(stamp) -> int:

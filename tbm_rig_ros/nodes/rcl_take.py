@@ -1,0 +1,133 @@
+"""Take serialized messages with the whole rmw message info, publisher GID included.
+
+rclpy's `take_message` returns the source and receive timestamps and the publication sequence
+number, but not the publisher's GID, and publication sequence numbers count per publisher: with
+two publishers on one topic, or a restarted one, they jump back and forth. So the recorder takes
+its messages itself, through rcl's C API (`rcl_take_serialized_message`, rcl Jazzy, ABI of
+`rmw_message_info_t` with `RMW_GID_STORAGE_SIZE` 16), on the `rcl_subscription_t` that rclpy
+created. The byte layout below is transcribed from rmw/types.h and rcutils/allocator.h of Jazzy.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+from dataclasses import dataclass
+from pathlib import Path
+
+RCL_RET_OK = 0
+RCL_RET_SUBSCRIPTION_TAKE_FAILED = 401  # rcl/types.h: nothing to take
+RMW_GID_STORAGE_SIZE = 16               # rmw/types.h (Jazzy)
+INITIAL_CAPACITY_BYTES = 1 << 16        # the rmw grows the buffer when a message is larger
+
+
+class _Allocator(ctypes.Structure):
+    _fields_ = [("allocate", ctypes.c_void_p), ("deallocate", ctypes.c_void_p),
+                ("reallocate", ctypes.c_void_p), ("zero_allocate", ctypes.c_void_p),
+                ("state", ctypes.c_void_p)]
+
+
+class _SerializedMessage(ctypes.Structure):
+    _fields_ = [("buffer", ctypes.POINTER(ctypes.c_uint8)), ("buffer_length", ctypes.c_size_t),
+                ("buffer_capacity", ctypes.c_size_t), ("allocator", _Allocator)]
+
+
+class _Gid(ctypes.Structure):
+    _fields_ = [("implementation_identifier", ctypes.c_char_p),
+                ("data", ctypes.c_uint8 * RMW_GID_STORAGE_SIZE)]
+
+
+class _MessageInfo(ctypes.Structure):
+    _fields_ = [("source_timestamp", ctypes.c_int64), ("received_timestamp", ctypes.c_int64),
+                ("publication_sequence_number", ctypes.c_uint64),
+                ("reception_sequence_number", ctypes.c_uint64),
+                ("publisher_gid", _Gid), ("from_intra_process", ctypes.c_bool)]
+
+
+@dataclass(frozen=True)
+class Taken:
+    """One message as taken: CDR bytes, publisher GID, its sequence number, send time (ns)."""
+
+    data: bytes
+    publisher_gid: bytes
+    sequence: int
+    source_timestamp_ns: int
+
+
+def _loaded_library(name: str) -> ctypes.CDLL:
+    """The copy of `lib<name>.so` this process already has mapped (rclpy's), else the loader's."""
+    for line in Path("/proc/self/maps").read_text().splitlines():
+        path = line.split()[-1]
+        if Path(path).name == f"lib{name}.so":
+            return ctypes.CDLL(path)
+    found = ctypes.util.find_library(name)
+    if found is None:
+        raise OSError(f"lib{name}.so is not loaded and not on the library path")
+    return ctypes.CDLL(found)
+
+
+class _Rcl:
+    """The four C functions used, with their signatures."""
+
+    def __init__(self) -> None:
+        import rclpy.impl.implementation_singleton  # noqa: F401  maps librcl into the process
+        rcl, rcutils = _loaded_library("rcl"), _loaded_library("rcutils")
+        self.take = rcl.rcl_take_serialized_message
+        self.take.argtypes = [ctypes.c_void_p, ctypes.POINTER(_SerializedMessage),
+                              ctypes.POINTER(_MessageInfo), ctypes.c_void_p]
+        self.take.restype = ctypes.c_int
+        self.default_allocator = rcutils.rcutils_get_default_allocator
+        self.default_allocator.restype = _Allocator
+        self.array_init = rcutils.rcutils_uint8_array_init
+        self.array_init.argtypes = [ctypes.POINTER(_SerializedMessage), ctypes.c_size_t,
+                                    ctypes.POINTER(_Allocator)]
+        self.array_fini = rcutils.rcutils_uint8_array_fini
+        self.array_fini.argtypes = [ctypes.POINTER(_SerializedMessage)]
+        self.reset_error = rcutils.rcutils_reset_error
+
+
+_RCL: _Rcl | None = None
+
+
+def _rcl() -> _Rcl:
+    global _RCL
+    if _RCL is None:
+        _RCL = _Rcl()
+    return _RCL
+
+
+class SerializedTaker:
+    """Takes from one rclpy subscription (created with raw=True) with full message info."""
+
+    def __init__(self, subscription) -> None:
+        self._subscription = subscription
+        self._rcl = _rcl()
+        self._message = _SerializedMessage()
+        self._info = _MessageInfo()
+        allocator = self._rcl.default_allocator()
+        if self._rcl.array_init(ctypes.byref(self._message), INITIAL_CAPACITY_BYTES,
+                                ctypes.byref(allocator)) != RCL_RET_OK:
+            raise MemoryError("rcutils_uint8_array_init failed for the recorder's take buffer")
+
+    def take(self) -> Taken | None:
+        """The next queued message, or None if there is none."""
+        handle = self._subscription.handle
+        with handle:
+            ret = self._rcl.take(handle.pointer, ctypes.byref(self._message),
+                                 ctypes.byref(self._info), None)
+        if ret != RCL_RET_OK:
+            self._rcl.reset_error()
+            if ret == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
+                return None
+            raise RuntimeError(f"rcl_take_serialized_message on {self._subscription.topic_name} "
+                               f"returned {ret}")
+        info = self._info
+        return Taken(ctypes.string_at(self._message.buffer, self._message.buffer_length),
+                     bytes(info.publisher_gid.data), int(info.publication_sequence_number),
+                     int(info.source_timestamp))
+
+    def close(self) -> None:
+        """Free the take buffer (idempotent)."""
+        if self._message.buffer:
+            self._rcl.array_fini(ctypes.byref(self._message))
+            self._message.buffer = None
