@@ -126,6 +126,11 @@ class LeanWriter:
         self._stream.write(builder.end())
         return offset
 
+    @property
+    def size_bytes(self) -> int:
+        """The file's size once everything added so far is written (chunk head not counted)."""
+        return self._stream.tell() + self._chunk.size - self._chunk.disk_size
+
     def start(self, profile: str = "", library: str = "") -> None:
         self._stream.write(MAGIC)
         self._write_record(Header(profile=profile, library=library))

@@ -143,8 +143,8 @@ class BagWriter:
         from ``monotonic_ns`` (a parameter so that tests can drive it);
         ``compression`` of MCAP chunks: "none" (rosbag2's default), "zstd" or "lz4";
         ``max_bag_size_bytes`` / ``max_bag_duration_ns`` (ns): split thresholds, 0 = never.
-        The size counted is what the file holds on disk (completed chunks), so a file may
-        overshoot the limit by up to one chunk plus its summary, as rosbag2's mcap files do.
+        The size counted includes the messages not yet flushed, so a file overshoots the limit
+        by at most one message plus its message indexes and summary.
         """
         if flush_period_ns < 0 or chunk_size <= 0:
             raise BagError("flush_period_ns must be >= 0 and chunk_size > 0")
@@ -300,7 +300,7 @@ class BagWriter:
         stats = self._file
         if not stats.count:
             return False
-        if self._max_size_bytes and self._stream.tell() >= self._max_size_bytes:
+        if self._max_size_bytes and self._mcap.size_bytes >= self._max_size_bytes:
             return True
         return bool(self._max_duration_ns) and stats.start_ns is not None and \
             log_time_ns - stats.start_ns > self._max_duration_ns

@@ -10,42 +10,12 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from waiting import ChildProcess, wait_until
+from publishers import publisher, record
+from waiting import wait_until
 
 from tbm_rig_ros.bag import BagError, BagReader, read_metadata
 
 pytestmark = pytest.mark.system
-
-# A publisher of numbered AccelBlocks at a known rate (wall clock), in its own process.
-PUBLISHER = """
-import sys, array, rclpy
-from rclpy.executors import ExternalShutdownException
-from tbm_rig_msgs.msg import AccelBlock
-from tbm_rig_ros.nodes import topics
-topic, rate_hz = sys.argv[1], float(sys.argv[2])
-rclpy.init()
-node = rclpy.create_node("numbered_publisher")
-pub = node.create_publisher(AccelBlock, topic, topics.DATA_QOS)
-msg = AccelBlock(sample_rate_hz=1000.0, samples_mps2=array.array("f", bytes(400)))
-def tick():
-    msg.sequence += 1
-    pub.publish(msg)
-node.create_timer(1.0 / rate_hz, tick)
-print("publishing", flush=True)
-try:
-    rclpy.spin(node)
-except (KeyboardInterrupt, ExternalShutdownException):
-    pass
-"""
-
-
-def publisher(topic: str, rate_hz: float, env) -> ChildProcess:
-    return ChildProcess.python("-c", PUBLISHER, topic, str(rate_hz), env=env)
-
-
-def record(env, *args: str) -> ChildProcess:
-    return ChildProcess.python("-m", "tbm_rig_ros.cli_record", *args, env=env)
-
 
 def sequences(bag, topic: str, recover: bool = False) -> list[int]:
     """The topic's sequence numbers in the bag; [] while the bag is still empty."""

@@ -1,0 +1,43 @@
+"""Publisher processes for the recorder's system tests: numbered AccelBlocks (`sequence` +1 per
+message), at a steady rate or in bursts, each in its own process (its own DDS publisher GID)."""
+
+from __future__ import annotations
+
+from waiting import ChildProcess
+
+# Every 1/rate_hz s of wall time (a timer) or, with burst > 1, `burst` messages every 10 ms.
+SCRIPT = """
+import sys, array, time, rclpy
+from rclpy.executors import ExternalShutdownException
+from tbm_rig_msgs.msg import AccelBlock
+from tbm_rig_ros.nodes import topics
+topic, rate_hz, burst, samples, sensor_id = (sys.argv[1], float(sys.argv[2]), int(sys.argv[3]),
+                                              int(sys.argv[4]), sys.argv[5])
+rclpy.init()
+node = rclpy.create_node("numbered_publisher")
+pub = node.create_publisher(AccelBlock, topic, topics.DATA_QOS)
+msg = AccelBlock(sample_rate_hz=1000.0, sensor_id=sensor_id,
+                 samples_mps2=array.array("f", bytes(4 * samples)))
+def tick():
+    for _ in range(burst):
+        msg.sequence += 1
+        pub.publish(msg)
+node.create_timer(0.01 if burst > 1 else 1.0 / rate_hz, tick)
+print("publishing", flush=True)
+try:
+    rclpy.spin(node)
+except (KeyboardInterrupt, ExternalShutdownException):
+    pass
+"""
+
+
+def publisher(topic: str, rate_hz: float, env, burst: int = 1, samples: int = 100,
+              sensor_id: str = "") -> ChildProcess:
+    """A numbered publisher at `rate_hz` (burst 1) or at `burst` messages per 10 ms."""
+    return ChildProcess.python("-c", SCRIPT, topic, str(rate_hz), str(burst), str(samples),
+                               sensor_id, env=env)
+
+
+def record(env, *args: str) -> ChildProcess:
+    """`tbm-rig record ARGS` (cli_record) in its own process."""
+    return ChildProcess.python("-m", "tbm_rig_ros.cli_record", *args, env=env)
