@@ -14,7 +14,13 @@ def main(argv: list[str] | None = None) -> int:
     if not hasattr(args, "func"):
         parser.print_help()
         return 2
-    return args.func(args)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt:
+        # Ctrl-C is a normal way to stop: whatever was running has closed its files on the way
+        # out (graphs are stopped by the launcher, bags closed by the recorder), so no traceback.
+        print("tbm-rig: interrupted", file=sys.stderr)
+        return 130
 
 
 def _parser() -> argparse.ArgumentParser:

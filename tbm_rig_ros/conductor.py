@@ -6,6 +6,7 @@ import time
 from typing import Callable
 
 import rclpy
+from rclpy.signals import SignalHandlerOptions
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from std_srvs.srv import Trigger
@@ -26,7 +27,9 @@ class Conductor:
     def __init__(self, alive: Callable[[], None] = lambda: None) -> None:
         self.alive = alive
         self.context = rclpy.Context()
-        rclpy.init(context=self.context)
+        # No rclpy signal handlers: Ctrl-C stays a plain KeyboardInterrupt in this process, so
+        # the launcher's context manager stops the graph (and the recorder closes the bag).
+        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
         self.node = Node("tbm_rig_conductor", context=self.context)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)

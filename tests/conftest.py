@@ -28,7 +28,7 @@ def ros_env(monkeypatch) -> dict[str, str]:
 def ros_probe(ros_env):
     """An rclpy node of the test's own (in its own context, in the test's domain) and a `spin`
     that blocks for at most 50 ms — the `poll` for `waiting.wait_until`."""
-    rclpy = pytest.importorskip("rclpy")
+    import rclpy
     context = rclpy.Context()
     rclpy.init(context=context)
     node = rclpy.create_node("probe", context=context)

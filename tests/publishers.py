@@ -5,24 +5,31 @@ from __future__ import annotations
 
 from waiting import ChildProcess
 
-# Every 1/rate_hz s of wall time (a timer) or, with burst > 1, `burst` messages every 10 ms.
+# Every 1/rate_hz s of wall time (a timer) or, with burst > 1, `burst` messages every 10 ms;
+# with limit > 0, silence after `limit` messages.
 SCRIPT = """
 import sys, array, time, rclpy
 from rclpy.executors import ExternalShutdownException
 from tbm_rig_msgs.msg import AccelBlock
 from tbm_rig_ros.nodes import topics
-topic, rate_hz, burst, samples, sensor_id = (sys.argv[1], float(sys.argv[2]), int(sys.argv[3]),
-                                              int(sys.argv[4]), sys.argv[5])
+topic, rate_hz, burst, samples, sensor_id, limit = (sys.argv[1], float(sys.argv[2]),
+    int(sys.argv[3]), int(sys.argv[4]), sys.argv[5], int(sys.argv[6]))
 rclpy.init()
 node = rclpy.create_node("numbered_publisher")
 pub = node.create_publisher(AccelBlock, topic, topics.DATA_QOS)
 msg = AccelBlock(sample_rate_hz=1000.0, sensor_id=sensor_id,
                  samples_mps2=array.array("f", bytes(4 * samples)))
 def tick():
+    if pub.get_subscription_count() == 0:  # nothing is sent before a reader is matched
+        return
     for _ in range(burst):
+        if limit and msg.sequence >= limit:
+            timer.cancel()
+            print(f"done publishing {msg.sequence}", flush=True)
+            return
         msg.sequence += 1
         pub.publish(msg)
-node.create_timer(0.01 if burst > 1 else 1.0 / rate_hz, tick)
+timer = node.create_timer(0.01 if burst > 1 else 1.0 / rate_hz, tick)
 print("publishing", flush=True)
 try:
     rclpy.spin(node)
@@ -32,10 +39,11 @@ except (KeyboardInterrupt, ExternalShutdownException):
 
 
 def publisher(topic: str, rate_hz: float, env, burst: int = 1, samples: int = 100,
-              sensor_id: str = "") -> ChildProcess:
-    """A numbered publisher at `rate_hz` (burst 1) or at `burst` messages per 10 ms."""
+              sensor_id: str = "", limit: int = 0) -> ChildProcess:
+    """A numbered publisher at `rate_hz` (burst 1) or at `burst` messages per 10 ms; silent after
+    `limit` messages (0: never)."""
     return ChildProcess.python("-c", SCRIPT, topic, str(rate_hz), str(burst), str(samples),
-                               sensor_id, env=env)
+                               sensor_id, str(limit), env=env)
 
 
 def record(env, *args: str) -> ChildProcess:

@@ -26,7 +26,6 @@ def _msg_fields() -> list[str]:
     return [n for n in names if n != "sequence"]
 
 
-@pytest.mark.skipif(not MSG.exists(), reason="message schema not in this checkout")
 def test_snapshot_fields_are_the_message_fields():
     assert [f.name for f in dataclasses.fields(BearingSnapshot)] == _msg_fields()
 

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
+import signal
 import sys
 from pathlib import Path
 
 import pytest
-
-pytest.importorskip("rclpy")
 
 from waiting import ChildProcess  # noqa: E402
 
@@ -37,3 +36,18 @@ def test_console_script_refuses_bad_parameter_and_keeps_running(ros_env, tmp_pat
         node.wait_for_line(r"\]: ready$", timeout_s=30)
         assert node.proc.poll() is None
     assert node.proc.returncode == 0
+
+
+@pytest.mark.parametrize("script", ["tbm-rig-plc", "tbm-rig-bearing-sim", "tbm-rig-dh5980",
+                                    "tbm-rig-thermo", "tbm-rig-recorder", "tbm-rig-player"])
+def test_ctrl_c_stops_every_node_with_code_0_and_no_traceback(ros_env, tmp_path, script):
+    args = [str(BIN / script), "--ros-args", "-p", "use_sim_time:=false"]
+    if script == "tbm-rig-recorder":
+        args += ["-p", f"output:={tmp_path / 'bag'}", "-p", "all_topics:=true"]
+    if script == "tbm-rig-player":
+        args += ["-p", f"bag:={SAMPLE_BAG}", "-p", "loop:=true"]
+    with ChildProcess(args, env=ros_env) as node:
+        node.wait_for_line(r"\]: ready$", timeout_s=30)
+        node.proc.send_signal(signal.SIGINT)
+        assert node.proc.wait(timeout=30) == 0, node.output()
+    assert "Traceback" not in node.output() and "KeyboardInterrupt" not in node.output()

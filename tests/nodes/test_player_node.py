@@ -8,8 +8,6 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.bag import BagReader, BagWriter  # noqa: E402
 from tbm_rig_ros.play import PlayWindow, window_messages  # noqa: E402
 from waiting import ChildProcess, wait_until  # noqa: E402

@@ -9,8 +9,6 @@ import os
 import numpy as np
 import pytest
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH, prepare_graph  # noqa: E402
 from tbm_rig_ros.launch import Launcher, load_graph  # noqa: E402

@@ -11,8 +11,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-pytest.importorskip("rclpy")
-
 from rosbags.highlevel import AnyReader  # noqa: E402
 
 from tbm_rig_ros.analysis import load_run  # noqa: E402

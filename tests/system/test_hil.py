@@ -17,8 +17,6 @@ import numpy as np
 import pytest
 import yaml
 
-pytest.importorskip("rclpy")
-
 from waiting import ChildProcess, wait_until
 
 from tbm_rig_ros.analysis import analyse_run, load_run

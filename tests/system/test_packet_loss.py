@@ -6,8 +6,6 @@ from __future__ import annotations
 import pytest
 import yaml
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.analysis.paper_report import build_paper_report  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH  # noqa: E402

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.analysis.holds import find_holds  # noqa: E402
 from waiting import run_tbm_rig  # noqa: E402
+from mcap.reader import make_reader  # noqa: E402
 
 pytestmark = pytest.mark.system
 
@@ -16,7 +15,7 @@ pytestmark = pytest.mark.system
 @pytest.fixture(scope="module")
 def paper_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper") / "out"
-    output = run_tbm_rig("experiment", "paper", "--out", str(out), "--runs", "temperature", "--scale", "0.02",
+    output = run_tbm_rig("experiment", "paper", "--out", str(out), "--runs", "temperature", "--scale", "0.1",
                          timeout_s=240)
     return out, output
 
@@ -40,3 +39,17 @@ def test_progress_lines_and_a_self_contained_report(paper_run):
     assert "data:image/png;base64," in html and "Fig. 16" in html
     assert "<img src=\"http" not in html and "<link" not in html
     assert (out / "tables" / "comparison.csv").stat().st_size > 0
+
+
+def test_the_temperature_bag_is_chunked_by_size(paper_run):
+    """Chunks end at 768 KiB of records (mcap's C++ default, rosbag2's), not at every flush:
+    the wall-time flushes grow the tail chunk in place."""
+    out, _ = paper_run
+    (mcap_file,) = (out / "temperature" / "bag").glob("*.mcap")
+    with mcap_file.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    sizes = [c.uncompressed_size for c in summary.chunk_indexes]
+    largest_record = 27 + 400  # an MCAP message record head + the largest state message, bytes
+    assert len(sizes) >= 3, sizes
+    assert all(768 * 1024 < s <= 768 * 1024 + largest_record for s in sizes[:-1]), sizes
+    assert summary.statistics.message_count / len(sizes) > 1000

@@ -6,8 +6,6 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.bag import BagReader  # noqa: E402
 from waiting import ChildProcess, wait_until  # noqa: E402
 

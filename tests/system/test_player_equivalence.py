@@ -8,8 +8,6 @@ from pathlib import Path
 
 import pytest
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.bag import BagReader  # noqa: E402
 from waiting import ChildProcess  # noqa: E402
 

@@ -8,12 +8,10 @@ import time
 
 import pytest
 
-pytest.importorskip("rclpy")
-
 from publishers import publisher, record
 from waiting import wait_until
 
-from tbm_rig_ros.bag import BagError, BagReader, read_metadata
+from tbm_rig_ros.bag import BagError, BagReader, read_metadata, recover_bag
 
 pytestmark = pytest.mark.system
 
@@ -52,6 +50,11 @@ def test_a_topic_appearing_after_start_is_recorded_and_accounted(tmp_path, ros_e
 
 RATE_HZ = 200.0
 FLUSH_PERIOD_S = 0.25
+# The recorder's timer looks every FLUSH_PERIOD_S / 5 (recorder.FLUSH_TICKS) and flushes once the
+# period has passed, so data is at most 1.2 periods old on disk, plus the timer's lateness on a
+# busy machine: SLACK_S (see test_sigkill_loses_at_most_one_flush_period for the measurement).
+SLACK_S = 0.1
+FLUSH_BOUND_S = 1.2 * FLUSH_PERIOD_S + SLACK_S
 
 
 @pytest.mark.parametrize("kill_delay_s", [0.0, 0.12, 0.24])
@@ -70,11 +73,8 @@ def test_sigkill_loses_at_most_one_flush_period(tmp_path, ros_env, record_proper
             kill_ns = time.time_ns()
             os.killpg(rec.proc.pid, signal.SIGKILL)
             rec.proc.wait(timeout=10)
-    import tbm_rig_ros.bag as bag_package
-    recover_bag = getattr(bag_package, "recover_bag", None)  # being added alongside this test
-    if recover_bag is not None:
-        recover_bag(bag)
-    with BagReader(bag, recover=recover_bag is None) as reader:
+    recover_bag(bag)
+    with BagReader(bag) as reader:
         messages = list(reader.messages(["/crash/accel"]))
     seqs = [m.sequence for m in messages]
     assert seqs == list(range(seqs[0], seqs[0] + len(seqs))), "gap inside the recovered data"
@@ -82,16 +82,30 @@ def test_sigkill_loses_at_most_one_flush_period(tmp_path, ros_env, record_proper
     record_property("sigkill_lost_s", lost_s)
     print(f"SIGKILL: {len(seqs)} recovered, last {lost_s * 1e3:.0f} ms "
           f"(≈ {lost_s * RATE_HZ:.0f} messages) lost")
-    # lost: at most one flush period of data, plus one message interval and scheduling slack
-    assert lost_s <= FLUSH_PERIOD_S + 1 / RATE_HZ + 0.1
+    # lost: at most the flush bound of data, plus one message interval
+    assert lost_s <= FLUSH_BOUND_S + 1 / RATE_HZ
+
+
+def test_burst_then_silence_then_sigkill_keeps_the_bound_in_wall_time(tmp_path, ros_env):
+    """A burst of 3 000 blocks, then nothing: the flush timer puts the tail on disk within the
+    wall-time bound although no further message arrives."""
+    bag = tmp_path / "burst"
+    with record(ros_env, "-o", str(bag), "/burst/accel", "--flush-period", str(FLUSH_PERIOD_S)) as rec:
+        rec.wait_for_line(r"recording to ", timeout_s=30)
+        with publisher("/burst/accel", 0.0, ros_env, burst=100, limit=3000) as pub:
+            rec.wait_for_line(r"subscribed /burst/accel", timeout_s=30)
+            pub.wait_for_line("done publishing 3000", timeout_s=30)
+            silent_from = time.monotonic()
+            deadline = silent_from + FLUSH_BOUND_S
+            wait_until(lambda: time.monotonic() >= deadline, 5, "the kill moment",
+                       lambda: time.sleep(0.005))
+            os.killpg(rec.proc.pid, signal.SIGKILL)
+            rec.proc.wait(timeout=10)
+    recover_bag(bag)
+    assert sequences(bag, "/burst/accel") == list(range(1, 3001))
 
 
 def test_split_by_size_and_zstd_compression_pass_through(tmp_path, ros_env):
-    import inspect
-
-    from tbm_rig_ros.bag import BagWriter
-    if "max_bag_size_bytes" not in inspect.signature(BagWriter).parameters:
-        pytest.skip("BagWriter has no splitting yet")
     bag = tmp_path / "split"
     with publisher("/split/accel", RATE_HZ, ros_env) as pub:
         pub.wait_for_line("publishing", timeout_s=30)

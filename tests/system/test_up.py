@@ -7,8 +7,6 @@ import signal
 
 import pytest
 
-pytest.importorskip("rclpy")
-
 from conftest import unique_domain_id  # noqa: E402
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.bag import BagReader  # noqa: E402
