@@ -23,6 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from domains import benchmark_domain_id  # noqa: E402
+
 SIZES = (100, 1_000, 10_000)
 REPEATS = 3
 PUBLISH_S = 2.0
@@ -173,7 +176,7 @@ def rated_load() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         program = Path(tmp) / "rated.yaml"
         program.write_text(RATED_PROGRAM)
-        env = dict(os.environ, ROS_DOMAIN_ID=str(150 + os.getpid() % 50), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+        env = _env(benchmark_domain_id())
         t0 = time.monotonic()
         done = subprocess.run([sys.executable, "-m", "tbm_rig_ros.cli", "experiment", "--out", f"{tmp}/run",
                                "--program", str(program), "--timeout-s", "1200"], env=env,
@@ -199,19 +202,15 @@ def main() -> int:
     if "--rated-load" in sys.argv[1:]:
         return rated_load()
     start = time.monotonic()
-    domain = 150 + os.getpid() % 50
     results = {"publish_s": PUBLISH_S, "repeats": REPEATS, "executor": "SingleThreadedExecutor",
                "sizes": {}}
     with tempfile.TemporaryDirectory() as tmp:
         for n in SIZES:
             bare, drain, rec = [], [], []
             for _ in range(REPEATS):   # interleaved, so that machine noise hits all three alike
-                domain = domain + 1 if domain < 230 else 150
-                bare.append(bare_subscriber_rate(n, domain))
-                domain = domain + 1 if domain < 230 else 150
-                drain.append(bare_subscriber_rate(n, domain, "drain"))
-                domain = domain + 1 if domain < 230 else 150
-                rec.append(recorder_rate(n, domain, Path(tmp)))
+                bare.append(bare_subscriber_rate(n, benchmark_domain_id()))
+                drain.append(bare_subscriber_rate(n, benchmark_domain_id(), "drain"))
+                rec.append(recorder_rate(n, benchmark_domain_id(), Path(tmp)))
             bare_rate = statistics.median(r[0] for r in bare)
             drain_rate = statistics.median(r[0] for r in drain)
             rec_rate = statistics.median(r[0] for r in rec)

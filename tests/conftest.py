@@ -8,11 +8,15 @@ import os
 import pytest
 
 _domains = itertools.count(0)
+# The tests' ROS_DOMAIN_IDs; the benchmarks use 130–229 (benchmarks/domains.py).
+TEST_DOMAIN_IDS = range(10, 130)
 
 
 def unique_domain_id() -> int:
-    """A ROS_DOMAIN_ID no other test of this session uses (10–229, derived from the pid)."""
-    return 10 + (os.getpid() * 7 + next(_domains)) % 220
+    """A ROS_DOMAIN_ID no other test of this session uses (from TEST_DOMAIN_IDS, cycling from a
+    start derived from the pid)."""
+    ids = TEST_DOMAIN_IDS
+    return ids.start + (os.getpid() * 7 + next(_domains)) % len(ids)
 
 
 @pytest.fixture

@@ -176,6 +176,8 @@ class BagWriter:
         self._monotonic_ns = monotonic_ns
         self._last_flush_ns = monotonic_ns()
         self._pending = False  # messages written since the last flush
+        self._pending_since_ns = 0  # monotonic time of the first of them
+        self.max_unflushed_age_ns = 0  # longest a message waited for its flush (the crash window)
         self._last_metadata_s = time.monotonic()
         self._closed = False
         _prepare_directory(self.path)
@@ -288,7 +290,8 @@ class BagWriter:
                                                                            log_time_ns)
             self._end_ns = max(self._end_ns, log_time_ns)
             first_in_file = self._file.add(topic, log_time_ns)
-            self._pending = True
+            if not self._pending:
+                self._pending, self._pending_since_ns = True, self._monotonic_ns()
             if first_in_file or self._flush_due():
                 self._flush_locked(metadata=first_in_file or self._metadata_due())
 
@@ -351,6 +354,9 @@ class BagWriter:
         """:meth:`flush` with the lock held; metadata.yaml only if ``metadata``."""
         self._mcap_call(self._mcap.flush)
         self._last_flush_ns = self._monotonic_ns()
+        if self._pending:
+            self.max_unflushed_age_ns = max(self.max_unflushed_age_ns,
+                                            self._last_flush_ns - self._pending_since_ns)
         self._pending = False
         if metadata:
             write_metadata(self.path, self._metadata())

@@ -12,7 +12,8 @@ beside its publication sequence number. Loss is a gap in one publisher's sequenc
 (mod 2**32). Received / written / lost / publishers per topic go to `/diagnostics` every
 `diagnostics_period_sec` (wall clock), into the closing summary and, at close, into the bag's
 custom data (`recorder.received./topic`, `recorder.written./topic`, `recorder.lost./topic`,
-`recorder.publishers./topic`).
+`recorder.publishers./topic`), with `recorder.max_unflushed_age_ms`: the longest any message
+waited in memory for its flush, i.e. the data a SIGKILL at the worst moment would have cost.
 
 Flushing. A wall-clock timer (every flush_period_sec / FLUSH_TICKS) flushes the bag whenever
 flush_period_sec of wall time has passed since the last flush with data pending, so a SIGKILL
@@ -246,6 +247,8 @@ class RecorderNode(Node):
             self._drain(topic, taker, None)
             taker.close()
         self.writer.update_custom_data(accounting_custom_data(self.counts))
+        self.writer.update_custom_data(
+            {"recorder.max_unflushed_age_ms": f"{self.writer.max_unflushed_age_ns / 1e6:.1f}"})
         self.writer.close()
         unwritten = sum(c.unwritten for c in self.counts.values())
         # the ROS context may already be shut down: print rather than log to /rosout

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -55,21 +54,17 @@ def _rows(report, figure: str, quantity_part: str, variant_part: str = "") -> li
     return [r for r in report.rows if r.figure == figure and quantity_part in r.quantity and variant_part in r.model_variant]
 
 
-def test_find_holds_returns_each_loaded_step():
+def test_find_holds_returns_each_loaded_step(tmp_path):
     steps = [Step(2, 0, 20, 25), Step(5, 5000, 20, 25), Step(2, 0, 0, 30), Step(5, 3000, 10, 30)]
-    holds = find_holds(load_run_from(steps).plc)
+    holds = find_holds(load_run_from(steps, tmp_path).plc)
     assert [(h.start_ns, h.end_ns) for h in holds] == hold_bounds_ns(steps)
     assert [(h.radial_load_n, h.speed_rpm, h.interference_um) for h in holds] == [(5000, 20, 25), (3000, 10, 30)]
 
 
-def load_run_from(steps, tmp=Path("/tmp")):
-    path = Path(tmp) / f"tbm_holds_{abs(hash(tuple(steps)))}"
-    shutil.rmtree(path, ignore_errors=True)
+def load_run_from(steps, tmp: Path):
+    path = tmp / "holds_bag"
     write_bag(path, BagSpec(plc=plc_states(steps)))
-    try:
-        return load_run(path)
-    finally:
-        shutil.rmtree(path, ignore_errors=True)
+    return load_run(path)
 
 
 def test_grid_gaps_count_missing_stamps():

@@ -200,6 +200,7 @@ def test_burst_then_silence_is_flushed_by_the_timer(tmp_path, fake_temperature_c
         assert len(stream_messages(snapshot(writer))) == 30
         clock.now_ns = 5 * PERIOD
         assert not writer.flush_if_due()  # nothing pending: no empty rewrite
+        assert writer.max_unflushed_age_ns == PERIOD  # the burst's first message waited a period
 
 
 def test_flushed_tail_chunk_grows_to_the_chunk_size(tmp_path):

@@ -151,7 +151,7 @@ def test_predict_steady_uses_the_paper_profile(paper_params):
                                                                   abs=FIT_CHANGE_TOLERANCE_UM)
 
 
-@pytest.mark.xfail(strict=True, reason="the network's tool body (bolted to the rig frame) stays 6-9 K below the "
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="the network's tool body (bolted to the rig frame) stays 6-9 K below the "
                                         "cup; the paper's probe is within 1.94 C of its simulated bearing")
 def test_probe_within_the_papers_max_difference(paper_temperatures):
     c = paper_temperatures

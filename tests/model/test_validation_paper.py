@@ -80,13 +80,13 @@ def test_stiffness_rises_with_interference_at_2000_n():
     assert np.all(np.diff(stiffness) > 0)
 
 
-@pytest.mark.xfail(strict=True, reason="textbook Palmgren is ~3x below the paper's level (physics.md s.3); "
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="textbook Palmgren is ~3x below the paper's level (physics.md s.3); "
                                         "no calibration factor applied")
 def test_contact_stiffness_level_matches_paper(steady):
     inner = steady[2000.0].snapshot.inner_contact_stiffness_n_per_m
     assert inner == pytest.approx(PAPER_INNER_STIFFNESS_2000N, rel=0.2)
 
 
-@pytest.mark.xfail(strict=True, reason="physical heat estimates give ~42 C at 8000 N, the paper 55 C")
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="physical heat estimates give ~42 C at 8000 N, the paper 55 C")
 def test_roller_temperature_level_matches_paper(steady):
     assert steady[8000.0].snapshot.roller_temperature_c == pytest.approx(PAPER_ROLLER_8000N_C, abs=3.0)

@@ -28,6 +28,7 @@ pytestmark = pytest.mark.system
 TOPIC = "/load/accel"
 BURST = 60  # per 10 ms: 6 000 msg/s
 SEED = 20261217
+FLUSH_BOUND_S = 1.2 * 0.25 + 0.1  # as in test_recorder_cli: 1.2 flush periods + measured slack
 
 
 def mcap_counts(bag: Path) -> tuple[int, int]:
@@ -65,6 +66,7 @@ def check_bag(bag: Path) -> dict[str, int]:
     assert int(custom[f"recorder.lost.{TOPIC}"]) == gaps
     assert custom[f"recorder.publishers.{TOPIC}"] == "1"
     return {"messages": iterated, "files": len(meta.files), "lost": gaps,
+            "max_unflushed_age_ms": float(custom["recorder.max_unflushed_age_ms"]),
             "rate_msg_per_s": round(iterated / (meta.duration_ns / 1e9))}
 
 
@@ -90,6 +92,9 @@ def test_sigint_at_random_moments_under_load_leaves_counts_that_agree(tmp_path, 
             assert "Traceback" not in output and "KeyboardInterrupt" not in output, output
             results.append(check_bag(bag))
     print("signal runs:", results)
-    assert len(results) == 24 and all(r["messages"] > 1000 for r in results)
+    assert len(results) == 24 and all(r["messages"] > 400 for r in results)  # ≥ one 200 kB file
+    ages = sorted(r["max_unflushed_age_ms"] for r in results)
+    print(f"longest wait for a flush under load: median {ages[len(ages) // 2]} ms, max {ages[-1]} ms")
+    assert ages[-1] <= 1e3 * FLUSH_BOUND_S, ages  # default flush period 0.25 s
     rates = sorted(r["rate_msg_per_s"] for r in results)
     assert rates[len(rates) // 2] >= 5000, rates  # the median run was under the load asked for

@@ -1,0 +1,26 @@
+"""The tests' and the benchmarks' ROS domains never overlap, and both stay in DDS's valid range."""
+
+import importlib.util
+from pathlib import Path
+
+from conftest import TEST_DOMAIN_IDS, unique_domain_id
+
+BENCHMARKS = Path(__file__).parents[1] / "benchmarks" / "domains.py"
+
+
+def benchmark_ids() -> range:
+    spec = importlib.util.spec_from_file_location("bench_domains", BENCHMARKS)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.BENCHMARK_DOMAIN_IDS
+
+
+def test_test_and_benchmark_domains_are_disjoint_and_valid():
+    bench = benchmark_ids()
+    assert not set(TEST_DOMAIN_IDS) & set(bench)
+    # Fast DDS computes ports as 7400 + 250 * domain + offset: domains above 232 overflow
+    assert min(TEST_DOMAIN_IDS) >= 0 and max(bench) <= 232
+
+
+def test_unique_domain_id_stays_in_the_test_range():
+    assert all(unique_domain_id() in TEST_DOMAIN_IDS for _ in range(500))
