@@ -12,7 +12,8 @@ chunks, so a file cut short still declares them before their messages); Chunk + 
 MessageIndex records; Metadata; DataEnd; summary (schemas, channels, statistics, chunk indexes,
 metadata indexes, summary offsets); Footer.
 
-Chunks end at `chunk_size` bytes of records. A `flush()` before that does not end an uncompressed
+A chunk ends before the message that would take it past `chunk_size` bytes of records (a message
+larger than that gets a chunk of its own). A `flush()` before that does not end an uncompressed
 chunk: it writes the chunk as it is so far as the file's last record (a complete, valid Chunk
 record; its MessageIndex records follow only when the chunk ends), and later flushes extend it in
 place. The file only ever grows at its end, apart from one patch: the new message records are
@@ -50,6 +51,7 @@ from ._mcapfile import MAGIC
 
 _MESSAGE_HEAD = struct.Struct("<BQHIQQ")   # opcode, length, channel, sequence, log, publish
 _MESSAGE_FIELDS = 2 + 4 + 8 + 8
+_MESSAGE_HEAD_BYTES = _MESSAGE_HEAD.size  # 31
 _CHUNK_HEAD = struct.Struct("<BQQQQI")     # opcode, length, start, end, uncompressed size, crc
 _FOOTER_PREFIX = struct.Struct("<BQQQ")
 
@@ -153,6 +155,8 @@ class LeanWriter:
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
                     sequence: int = 0) -> None:
+        if not self._chunk.empty and self._chunk.size + _MESSAGE_HEAD_BYTES + len(data) > self._chunk_size:
+            self._end_chunk()  # first: if writing fails, the message is not taken
         stats = self._stats
         if stats.message_count == 0:
             stats.message_start_time = stats.message_end_time = log_time
@@ -162,8 +166,6 @@ class LeanWriter:
         stats.message_count += 1
         stats.channel_message_counts[channel_id] += 1
         self._chunk.add(channel_id, log_time, data, publish_time, sequence)
-        if self._chunk.size > self._chunk_size:
-            self._end_chunk()
 
     def _end_chunk(self) -> None:
         """Write the chunk in its final form with its message indexes; start a new one."""

@@ -268,6 +268,8 @@ class BagWriter:
 
         ``log_time_ns`` (ns) is the receive time, ``publish_time_ns`` (ns) the send time
         (default: the log time); ``sequence`` (uint32) goes into the MCAP Message record.
+        BagError means the message was not taken; once this returns, the message is in the bag
+        (on disk by the next successful flush).
         """
         with self._lock:
             self._check_open()
@@ -293,7 +295,16 @@ class BagWriter:
             if not self._pending:
                 self._pending, self._pending_since_ns = True, self._monotonic_ns()
             if first_in_file or self._flush_due():
-                self._flush_locked(metadata=first_in_file or self._metadata_due())
+                self._flush_after_write(metadata=first_in_file or self._metadata_due())
+
+    def _flush_after_write(self, metadata: bool) -> None:
+        """A flush due after a write. The message is in the writer already, so a failure (disk
+        full, say) does not make the write fail: the data stays pending and the next
+        :meth:`flush_if_due`, :meth:`flush` or :meth:`close` retries and raises."""
+        try:
+            self._flush_locked(metadata=metadata)
+        except BagError:
+            self._pending = True
 
     def _split_due(self, log_time_ns: int) -> bool:
         """rosbag2's should_split_bagfile, checked before writing a message at ``log_time_ns``.
@@ -410,7 +421,14 @@ class BagWriter:
                 "serialized_metadata": _yaml.dump(metadata_to_dict(meta)).rstrip("\n")})
             self._mcap_call(self._mcap.finish)
         finally:
+            self._close_stream()
+
+    def _close_stream(self) -> None:
+        """Close the file; its last buffered bytes can still fail to go out (a full disk)."""
+        try:
             self._stream.close()
+        except OSError as exc:
+            raise BagError(f"closing {self.path / self.file_name} failed: {exc}") from exc
 
     def __enter__(self) -> BagWriter:
         """Return self; the bag is created by the constructor."""

@@ -249,7 +249,13 @@ class RecorderNode(Node):
         self.writer.update_custom_data(accounting_custom_data(self.counts))
         self.writer.update_custom_data(
             {"recorder.max_unflushed_age_ms": f"{self.writer.max_unflushed_age_ns / 1e6:.1f}"})
-        self.writer.close()
+        try:
+            self.writer.close()
+        except BagError as exc:
+            print(f"recorder: closing the bag failed: {exc}\nrecorder: the data flushed so far is "
+                  f"in {self.output}; free space and run `tbm-rig bag recover {self.output}`",
+                  flush=True)
+            return 1
         unwritten = sum(c.unwritten for c in self.counts.values())
         # the ROS context may already be shut down: print rather than log to /rosout
         print(f"bag closed: {self.output}\n{summary_table(self.counts)}", flush=True)

@@ -220,9 +220,10 @@ def test_flushed_tail_chunk_grows_to_the_chunk_size(tmp_path):
     with open(tmp_path / "b" / "b_0.mcap", "rb") as f:
         chunks = make_reader(f).get_summary().chunk_indexes
     sizes = [c.uncompressed_size for c in chunks]
-    # 1000 messages of 1031 record bytes in chunks ending at the first record past 64 KiB
+    # 1000 messages of 1031 record bytes (31-byte head + 1000) in chunks of at most 64 KiB:
+    # 63 records (64 953 bytes) per chunk, 16 chunks (15 full, then 55 records)
     assert len(chunks) == 16
-    assert all(chunk_size < s <= chunk_size + 1031 for s in sizes[:-1])
+    assert sizes[:-1] == [63 * 1031] * 15 and sizes[-1] == 55 * 1031
 
 
 class RecordingStream(io.BytesIO):

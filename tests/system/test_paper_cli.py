@@ -42,14 +42,14 @@ def test_progress_lines_and_a_self_contained_report(paper_run):
 
 
 def test_the_temperature_bag_is_chunked_by_size(paper_run):
-    """Chunks end at 768 KiB of records (mcap's C++ default, rosbag2's), not at every flush:
+    """Chunks fill up to 768 KiB of records (mcap's C++ default, rosbag2's), not one per flush:
     the wall-time flushes grow the tail chunk in place."""
     out, _ = paper_run
     (mcap_file,) = (out / "temperature" / "bag").glob("*.mcap")
     with mcap_file.open("rb") as f:
         summary = make_reader(f).get_summary()
     sizes = [c.uncompressed_size for c in summary.chunk_indexes]
-    largest_record = 27 + 400  # an MCAP message record head + the largest state message, bytes
+    largest_record = 31 + 400  # an MCAP message record head + the largest state message, bytes
     assert len(sizes) >= 3, sizes
-    assert all(768 * 1024 < s <= 768 * 1024 + largest_record for s in sizes[:-1]), sizes
+    assert all(768 * 1024 - largest_record < s <= 768 * 1024 for s in sizes[:-1]), sizes
     assert summary.statistics.message_count / len(sizes) > 1000
