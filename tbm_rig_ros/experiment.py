@@ -46,6 +46,7 @@ def default_domain_id() -> int:
 
 
 DH5980_MODULE, THERMO_MODULE = "tbm_rig_ros.nodes.dh5980", "tbm_rig_ros.nodes.thermo"
+PLC_MODULE = "tbm_rig_ros.nodes.plc"
 SENSOR_MODULES = {DH5980_MODULE: "accel", THERMO_MODULE: "temperature"}  # module → topic leaf
 THERMAL_ONLY_STEP_S = 1.0  # simulator step when no accelerometer is read (thermal model only)
 
@@ -66,10 +67,13 @@ def select_sensors(graph: GraphSpec, sensors: tuple[str, ...]) -> GraphSpec:
     """Leave out the sensor nodes not in `sensors` and stop recording their topics. With no
     accelerometer left the simulator runs its thermal model only, in steps of
     THERMAL_ONLY_STEP_S, and the true vibration is not recorded either (every sample of an
-    active sensor is still recorded)."""
+    active sensor is still recorded). With no probe left the PLC is told so (`probe_required`
+    false): it would otherwise fault, as it must when a probe it relies on goes missing."""
     absent = [n for n in graph.nodes if n.module in SENSOR_MODULES and n.name not in sensors]
     graph = graph.without([n.name for n in absent])
     dropped = {f"/rig/sensors/{n.name}/{SENSOR_MODULES[n.module]}" for n in absent}
+    if any(n.module == THERMO_MODULE for n in absent):
+        graph = _without_probe_if_none_left(graph)
     if not any(n.module == DH5980_MODULE for n in graph.nodes):
         dropped.add("/rig/bearing/vibration")
         graph = graph.with_parameters("bearing_sim", {"vibration": False, "step_sec": THERMAL_ONLY_STEP_S})
@@ -77,6 +81,15 @@ def select_sensors(graph: GraphSpec, sensors: tuple[str, ...]) -> GraphSpec:
         return graph
     topics = [t for t in graph.node("recorder").parameters.get("topics", []) if t not in dropped]
     return graph.with_parameters("recorder", {"topics": topics})
+
+
+def _without_probe_if_none_left(graph: GraphSpec) -> GraphSpec:
+    """The PLC told explicitly that it runs without a body probe, if no probe node is left."""
+    if any(n.module == THERMO_MODULE for n in graph.nodes):
+        return graph
+    for plc in [n.name for n in graph.nodes if n.module == PLC_MODULE]:
+        graph = graph.with_parameters(plc, {"probe_required": False})
+    return graph
 
 
 def _start_gate(graph: GraphSpec) -> dict[str, int]:

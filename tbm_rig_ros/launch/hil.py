@@ -76,7 +76,8 @@ ROLES: dict[str, Role] = {
                                "real_time_factor": 1.0}),
     "tbm_rig_ros.nodes.plc": Role(
         publishes=(PLC_STATE,),
-        reads=(Input(PLC_TEMPERATURE, "over-temperature interlock idle until it arrives"),)),
+        reads=(Input(PLC_TEMPERATURE, "a FAULT once running without a reading for "
+                                      "probe_timeout_sec"),)),
     "tbm_rig_ros.nodes.dh5980": Role(publishes=(ACCEL,), reads=(Input(VIBRATION, NOTHING_TO_PROCESS),)),
     "tbm_rig_ros.nodes.thermo": Role(publishes=(TEMPERATURE,),
                                      reads=(Input(BEARING_STATE, NOTHING_TO_PROCESS),)),

@@ -3,10 +3,24 @@
 In sim time it is data-driven: every `/clock` tick advances the PLC to that rig time and publishes
 one `PlcState` stamped with it (the bearing simulator waits for that state before its next step).
 On the wall clock it ticks on a timer of `state_period_sec`.
+
+The body probe (`temperature_topic`) is an interlock input: each reading goes to the core with its
+`header.stamp`; a NaN/inf/implausible value, an over-temperature, or — with `probe_required` —
+no reading for `probe_timeout_sec` of rig time while running is a FAULT naming the cause
+(`tbm_rig_ros.plc.probe`). In sim time a flat-out simulator can outrun a live probe by seconds
+of rig time; a tick whose reading is overdue is therefore held for up to `probe_lag_wait_sec`
+of wall time (rig time stands still meanwhile: the simulator waits for this tick's state), and
+ticked as soon as a fresh reading arrives, or with the FAULT when the wait runs out. So a dead
+probe faults at the same rig time whatever the pace.
 """
 
 from __future__ import annotations
 
+import time
+from dataclasses import replace
+
+from rclpy.clock import Clock as RosClock
+from rclpy.clock import ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Temperature
@@ -17,10 +31,13 @@ from tbm_rig_msgs.srv import RunProgram
 from tbm_rig_ros.nodes import topics
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
-from tbm_rig_ros.plc import PlcInputError, PlcLogic, PlcSnapshot, RigLimits, parse_program
+from tbm_rig_ros.plc import PlcInputError, PlcLogic, PlcSnapshot, ProbeWatch, RigLimits, parse_program
 from tbm_rig_ros.plc.logic import Ramps
+from tbm_rig_ros.plc.probe import TIMEOUT_MAX_S, TIMEOUT_MIN_S
 
 LIMITS = RigLimits()
+PROBE = ProbeWatch()
+HOLD_POLL_SEC = 0.02  # wall-clock period at which a held tick looks at its wait again
 
 
 def _specs() -> list[ParamSpec]:
@@ -40,11 +57,20 @@ def _specs() -> list[ParamSpec]:
         ParamSpec("speed_ramp_rpm_per_s", 10.0, "speed ramp rate (rpm/s)", 0.1, 1e3),
         ParamSpec("estop_thrust_ramp_n_per_s", 8000.0, "thrust ramp rate on e-stop (N/s)", 1.0, 1e6),
         ParamSpec("body_temperature_max_c", LIMITS.body_temperature_max_c,
-                  "over-temperature interlock on the tool-body probe (°C)", 20.0, 300.0),
+                  "over-temperature interlock on the tool-body probe (°C)", 20.0,
+                  L.probe_plausible_max_c),
+        ParamSpec("probe_required", PROBE.required, "the body probe must report while the cutter "
+                  "may move: none for probe_timeout_sec is a FAULT; false runs deliberately without "
+                  "a probe (readings that do arrive are still checked)"),
+        ParamSpec("probe_timeout_sec", PROBE.timeout_s, "longest silence of the body probe while "
+                  "running, in rig time (s)", TIMEOUT_MIN_S, TIMEOUT_MAX_S),
+        ParamSpec("probe_lag_wait_sec", 1.0, "sim time only: wall time a tick with an overdue probe "
+                  "reading waits for a probe lagging behind the simulator before it faults (s); "
+                  "keep below bearing_sim's plc_timeout_sec", 0.0, 4.0),
         ParamSpec("state_period_sec", 0.02, "state period when ticking on the wall clock (s)",
                   0.001, 1.0),
         ParamSpec("temperature_topic", topics.temperature_topic("thermo_body"),
-                  "probe read by the over-temperature interlock"),
+                  "body probe read by the probe and over-temperature interlocks", read_only=True),
     ]
 
 
@@ -56,10 +82,12 @@ class PlcNode(Node):
         ramps = Ramps(thrust_n_per_s=p["thrust_ramp_n_per_s"], speed_rpm_per_s=p["speed_ramp_rpm_per_s"],
                       estop_thrust_n_per_s=p["estop_thrust_ramp_n_per_s"])
         limits = RigLimits(body_temperature_max_c=p["body_temperature_max_c"])
-        self.logic = PlcLogic(limits, ramps, interference_um=p["interference_um"])
+        probe = ProbeWatch(required=p["probe_required"], timeout_s=p["probe_timeout_sec"])
+        self.logic = PlcLogic(limits, ramps, interference_um=p["interference_um"], probe=probe)
         self.logic.set_setpoints(p["thrust_setpoint_n"], p["speed_setpoint_rpm"], p["clamp_setpoint_mpa"])
-        self.body_temperature_c: float | None = None
         self.sequence = 0
+        self._held_ns: int | None = None          # sim time: the /clock not ticked yet
+        self._held_since: float | None = None     # monotonic wall time the hold began
         self.pub = self.create_publisher(PlcState, topics.PLC_STATE, topics.DATA_QOS)
         self.create_subscription(Temperature, p["temperature_topic"], self._on_temperature,
                                  topics.DATA_QOS)
@@ -69,11 +97,15 @@ class PlcNode(Node):
         self.create_service(RunProgram, "~/run_program", self._run_program)
         if self.get_parameter("use_sim_time").value:
             self.create_subscription(Clock, topics.CLOCK, self._on_clock, topics.CLOCK_QOS)
+            self.create_timer(HOLD_POLL_SEC, self._release,
+                              clock=RosClock(clock_type=ClockType.STEADY_TIME))
         else:
             self.create_timer(p["state_period_sec"], self._on_timer)
 
     def _param_changed(self, name: str, value) -> None:
-        if name == "thrust_setpoint_n":
+        if name in _SETTINGS:
+            self._change_setting(name, value)
+        elif name == "thrust_setpoint_n":
             self.logic.set_setpoints(thrust_n=value)
         elif name == "speed_setpoint_rpm":
             self.logic.set_setpoints(speed_rpm=value)
@@ -84,6 +116,11 @@ class PlcNode(Node):
                 self.logic.set_interference(value)
             except PlcInputError as exc:
                 self.get_logger().error(str(exc))
+
+    def _change_setting(self, name: str, value) -> None:
+        """Ramps, the over-temperature limit and the probe watch: in effect from the next tick."""
+        attribute, field = _SETTINGS[name]
+        setattr(self.logic, attribute, replace(getattr(self.logic, attribute), **{field: value}))
 
     def _trigger(self, name: str, command):
         def handle(request, response):
@@ -108,17 +145,42 @@ class PlcNode(Node):
         return response
 
     def _on_temperature(self, msg: Temperature) -> None:
-        self.body_temperature_c = msg.temperature
+        self.logic.read_probe(stamp_to_ns(msg.header.stamp), msg.temperature)
+        self._release()
 
     def _on_clock(self, msg: Clock) -> None:
-        self._publish(self.logic.tick(stamp_to_ns(msg.clock), self.body_temperature_c))
+        self._held_ns = stamp_to_ns(msg.clock)
+        self._release()
+
+    def _release(self) -> None:
+        """Tick the held /clock, unless its probe reading is overdue and the wait is not over."""
+        now_ns = self._held_ns
+        if now_ns is None or (self.logic.probe_missing(now_ns) is not None and self._still_waiting()):
+            return
+        self._held_ns, self._held_since = None, None
+        self._publish(self.logic.tick(now_ns))
+
+    def _still_waiting(self) -> bool:
+        if self._held_since is None:
+            self._held_since = time.monotonic()
+        return time.monotonic() - self._held_since < self.params["probe_lag_wait_sec"]
 
     def _on_timer(self) -> None:
-        self._publish(self.logic.tick(self.get_clock().now().nanoseconds, self.body_temperature_c))
+        self._publish(self.logic.tick(self.get_clock().now().nanoseconds))
 
     def _publish(self, snap: PlcSnapshot) -> None:
         self.sequence += 1
         self.pub.publish(to_message(snap, self.sequence))
+
+
+_SETTINGS = {  # parameter → (PlcLogic attribute, field of its frozen dataclass)
+    "thrust_ramp_n_per_s": ("ramps", "thrust_n_per_s"),
+    "speed_ramp_rpm_per_s": ("ramps", "speed_rpm_per_s"),
+    "estop_thrust_ramp_n_per_s": ("ramps", "estop_thrust_n_per_s"),
+    "body_temperature_max_c": ("limits", "body_temperature_max_c"),
+    "probe_required": ("probe", "required"),
+    "probe_timeout_sec": ("probe", "timeout_s"),
+}
 
 
 def to_message(snap: PlcSnapshot, sequence: int) -> PlcState:

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, fields
 
 from tbm_rig_ros.plc.errors import PlcInputError
 
@@ -20,6 +21,14 @@ class RigLimits:
     clamp_pressure_for_thrust_mpa: float = 8.0   # rock must be clamped before thrust is applied
     thrust_cylinder_area_m2: float = 5.0e-4      # 20 MPa × 5 cm² = 10 kN at the cutter
     body_temperature_max_c: float = 120.0        # over-temperature interlock (probe on tool body)
+    # Plausible range of a body-probe reading; outside it the probe, not the cutter, is broken.
+    # Assumed, not from a catalogue (no data sheet of the rig's probe at hand). A type-K thermocouple
+    # or a Pt100 covers far more (−200…1250 °C, −200…850 °C), so a reading outside
+    # −50…300 °C is a broken wire or converter (open thermocouple: full scale), not the
+    # temperature of a steel tool body in a test hall (its bearing's grease is gone long
+    # before 300 °C).
+    probe_plausible_min_c: float = -50.0
+    probe_plausible_max_c: float = 300.0
     interference_min_um: float = -50.0
     interference_max_um: float = 60.0
 
@@ -50,6 +59,13 @@ class RigLimits:
         return load_n / self.thrust_cylinder_area_m2 / 1e6
 
     def __post_init__(self) -> None:
+        for f in fields(self):
+            if not math.isfinite(getattr(self, f.name)):
+                raise PlcInputError(f"{f.name}={getattr(self, f.name)} refused: not a finite number")
+        if not self.probe_plausible_min_c < self.body_temperature_max_c <= self.probe_plausible_max_c:
+            raise PlcInputError(f"body_temperature_max_c={self.body_temperature_max_c:g} °C refused: "
+                                f"allowed above {self.probe_plausible_min_c:g} and up to "
+                                f"{self.probe_plausible_max_c:g} °C (the probe's plausible range)")
         max_load_n = self.thrust_pressure_max_mpa * 1e6 * self.thrust_cylinder_area_m2
         if self.load_max_n > max_load_n:
             raise PlcInputError(f"load_max_n={self.load_max_n:g} N needs more than the thrust "

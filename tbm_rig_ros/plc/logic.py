@@ -4,19 +4,29 @@ The PLC ramps the thrust, clamp pressure and cutter speed toward their targets, 
 interlocks:
 - thrust is only applied while the rock is clamped (clamp ≥ `clamp_pressure_for_thrust_mpa`) and
   the cutter turns at ≥ `speed_min_rpm`; the speed is only lowered once the thrust is off;
-- an over-temperature of the tool body, or a thrust pressure above its limit, is a FAULT: thrust
-  and speed ramp to zero and stay there until `start()` resets the fault;
-- an e-stop latches: the thrust ramps to zero at `estop_ramp_n_per_s` and the speed stops.
-A program sets the targets step by step in rig time.
+- a FAULT ramps thrust (at `estop_thrust_n_per_s`), then speed (at `estop_speed_rpm_per_s`), to
+  zero and stays there until `start()` resets it; `status` names the cause. Causes: a thrust
+  pressure above its limit, and the body probe (`tbm_rig_ros.plc.probe`):
+  - at every tick in every mode but FAULT, the latest reading's value: NaN, ±inf, outside the
+    probe's plausible range, or an over-temperature of the tool body;
+  - while RUNNING or STOPPING (the cutter may move) and `ProbeWatch.required`, its age: no
+    reading for longer than `ProbeWatch.timeout_s` of rig time, none since the PLC's first tick
+    for that long, or one stamped that far ahead. IDLE and ESTOP do not need a probe (nothing
+    is driven up), so a dead probe faults at the first tick after `start()`/`run_program()`
+    (a probe never heard of: once `timeout_s` has passed since the PLC's first tick);
+- an e-stop latches: the thrust ramps to zero at `estop_thrust_n_per_s` and the speed stops.
+A program sets the targets step by step in rig time. Readings come in through `read_probe`.
 """
 
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, replace
+import math
+from dataclasses import dataclass, fields, replace
 
 from tbm_rig_ros.plc.errors import PlcInputError
 from tbm_rig_ros.plc.limits import RigLimits
+from tbm_rig_ros.plc.probe import ProbeReading, ProbeWatch, age_fault, value_fault
 from tbm_rig_ros.plc.program import DEFAULT_CLAMP_MPA, Program
 
 
@@ -37,6 +47,12 @@ class Ramps:
     clamp_mpa_per_s: float = 5.0
     estop_thrust_n_per_s: float = 8000.0
     estop_speed_rpm_per_s: float = 40.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (math.isfinite(value) and value > 0.0):
+                raise PlcInputError(f"{f.name}={value} refused: allowed a finite rate > 0")
 
 
 @dataclass(frozen=True)
@@ -78,9 +94,11 @@ class PlcLogic:
     """Modes, set-points, ramps, interlocks and the program runner. Call `tick` with rig time."""
 
     def __init__(self, limits: RigLimits = RigLimits(), ramps: Ramps = Ramps(),
-                 interference_um: float = 30.0) -> None:
+                 interference_um: float = 30.0, probe: ProbeWatch = ProbeWatch()) -> None:
         self.limits = limits
         self.ramps = ramps
+        self.probe = probe
+        self.probe_reading: ProbeReading | None = None
         self.interference_um = limits.check_interference("interference_um", interference_um)
         self.mode = Mode.IDLE
         self.estop_latched = False
@@ -92,6 +110,7 @@ class PlcLogic:
         self.programs_completed = 0
         self._run: _ProgramRun | None = None
         self._last_ns: int | None = None
+        self._first_ns: int | None = None
 
     # --- commands ---------------------------------------------------------------------------
     def set_setpoints(self, thrust_n: float | None = None, speed_rpm: float | None = None,
@@ -148,12 +167,27 @@ class PlcLogic:
         self.status = f"program '{program.name}' step 0 ({program.steps[0].name})"
         return f"program '{program.name}' accepted: {len(program.steps)} steps, {program.duration_s:g} s"
 
+    # --- inputs -----------------------------------------------------------------------------
+    def read_probe(self, stamp_ns: int, temperature_c: float) -> None:
+        """The body probe's latest reading (°C) taken at rig time `stamp_ns` (ns); judged at the
+        next tick, whatever its value."""
+        self.probe_reading = ProbeReading(int(stamp_ns), float(temperature_c))
+
+    def probe_missing(self, now_ns: int) -> str | None:
+        """Why the probe counts as missing at rig time `now_ns` in the current mode (a FAULT at
+        the next tick), or None. Never while IDLE, ESTOP or FAULT, or if it is not required."""
+        if not self.probe.required or self.mode not in (Mode.RUNNING, Mode.STOPPING):
+            return None
+        first_ns = now_ns if self._first_ns is None else self._first_ns
+        return age_fault(self.probe_reading, now_ns, first_ns, self.probe)
+
     # --- the cycle --------------------------------------------------------------------------
-    def tick(self, stamp_ns: int, body_temperature_c: float | None = None) -> PlcSnapshot:
+    def tick(self, stamp_ns: int) -> PlcSnapshot:
         """Advance to rig time `stamp_ns` (ns) and return the state at that time."""
         dt_s = 0.0 if self._last_ns is None else max(0, stamp_ns - self._last_ns) * 1e-9
         self._last_ns = stamp_ns
-        self._check_interlocks(body_temperature_c)
+        self._first_ns = stamp_ns if self._first_ns is None else self._first_ns
+        self._check_interlocks(stamp_ns)
         self._advance_program(stamp_ns)
         self._ramp(self._targets(), dt_s)
         self._set_up_interference()
@@ -161,14 +195,21 @@ class PlcLogic:
             self.mode, self.status = Mode.IDLE, "idle"
         return self._snapshot(stamp_ns)
 
-    def _check_interlocks(self, body_temperature_c: float | None) -> None:
+    def _check_interlocks(self, now_ns: int) -> None:
         if self.mode == Mode.FAULT:
             return
-        if body_temperature_c is not None and body_temperature_c > self.limits.body_temperature_max_c:
-            self._fault(f"over-temperature: body {body_temperature_c:.1f} °C > "
-                        f"{self.limits.body_temperature_max_c:g} °C")
-        elif self.limits.thrust_pressure_mpa(self.thrust_n) > self.limits.thrust_pressure_max_mpa:
-            self._fault("thrust pressure above limit")
+        reading = self.probe_reading
+        reason = (value_fault(reading, self.limits) if reading is not None else None) \
+            or self.probe_missing(now_ns) or self._pressure_fault()
+        if reason is not None:
+            self._fault(reason)
+
+    def _pressure_fault(self) -> str | None:
+        pressure_mpa = self.limits.thrust_pressure_mpa(self.thrust_n)
+        if pressure_mpa > self.limits.thrust_pressure_max_mpa:
+            return (f"thrust pressure {pressure_mpa:.1f} MPa above limit "
+                    f"{self.limits.thrust_pressure_max_mpa:g} MPa")
+        return None
 
     def _set_up_interference(self) -> None:
         """A set-up step installs its fit once the cutter has stopped and is unloaded."""

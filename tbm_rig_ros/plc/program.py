@@ -24,6 +24,7 @@ graph (the paper's temperature test read no accelerometer).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -142,11 +143,13 @@ def _parse_step(index: int, raw: Any, limits: RigLimits) -> ProgramStep:
     if not 0.0 < duration <= MAX_STEP_DURATION_S:
         raise PlcInputError(f"{where}: duration_s={duration:g} s refused: allowed "
                             f"0 < duration_s ≤ {MAX_STEP_DURATION_S:g} s")
+    thrust = _number(where, "thrust_n", raw["thrust_n"])
+    speed = _number(where, "speed_rpm", raw["speed_rpm"])
+    clamp = _number(where, "clamp_mpa", raw.get("clamp_mpa", DEFAULT_CLAMP_MPA))
     try:
-        thrust = limits.check_load("thrust_n", _number(where, "thrust_n", raw["thrust_n"]))
-        speed = limits.check_speed("speed_rpm", _number(where, "speed_rpm", raw["speed_rpm"]))
-        clamp = limits.check_clamp("clamp_mpa", _number(where, "clamp_mpa",
-                                                        raw.get("clamp_mpa", DEFAULT_CLAMP_MPA)))
+        thrust = limits.check_load("thrust_n", thrust)
+        speed = limits.check_speed("speed_rpm", speed)
+        clamp = limits.check_clamp("clamp_mpa", clamp)
     except PlcInputError as exc:
         raise PlcInputError(f"{where}: {exc}") from None
     if thrust > 0.0 and speed == 0.0:
@@ -169,4 +172,6 @@ def _parse_step(index: int, raw: Any, limits: RigLimits) -> ProgramStep:
 def _number(where: str, field: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise PlcInputError(f"{where}: {field}={value!r} is not a number")
+    if not math.isfinite(value):  # YAML .nan, .inf, -.inf
+        raise PlcInputError(f"{where}: {field}={value} refused: not a finite number")
     return float(value)

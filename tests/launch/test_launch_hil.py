@@ -109,7 +109,7 @@ def test_headline_names_node_type_topic_and_pacing(rig: GraphSpec) -> None:
     ("bearing_sim", ("dh5980_x, dh5980_y read tbm_rig_msgs/msg/VibrationBlock on "
                      "/rig/bearing/vibration from the device (nothing to process until it arrives)")),
     ("thermo_body", ("plc reads sensor_msgs/msg/Temperature on /rig/sensors/thermo_body/temperature "
-                     "from the device (over-temperature interlock idle until it arrives)")),
+                     "from the device (a FAULT once running without a reading for probe_timeout_sec)")),
     ("recorder", "no recorder in the graph: nothing is recorded"),
 ])
 def test_describe_says_what_the_rest_of_the_graph_does(rig: GraphSpec, left_out: str,

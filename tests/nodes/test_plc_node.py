@@ -17,7 +17,7 @@ def test_out_of_range_thrust_is_refused_and_the_node_keeps_running(ros_env, ros_
     node.create_subscription(PlcState, "/rig/plc/state", states.append, 10)
     with ChildProcess.python("-m", "tbm_rig_ros.nodes.plc", "--ros-args",
                              "-p", "thrust_setpoint_n:=99999", "-p", "speed_setpoint_rpm:=20.0",
-                             "-p", "use_sim_time:=false", env=ros_env) as plc:
+                             "-p", "use_sim_time:=false", "-p", "probe_required:=false", env=ros_env) as plc:
         line = plc.wait_for_line("refused", timeout_s=20)
         assert "thrust_setpoint_n=99999 N refused: allowed 0 (unloaded) or 2000–8000 N" in line
         start = node.create_client(Trigger, "/plc/start")
@@ -67,4 +67,133 @@ def test_run_program_refuses_an_invalid_program_before_anything_moves(ros_env, r
         wait_until(lambda: len(states) >= count + 5, 20, "more PLC states", spin)
         assert all(s.mode == PlcState.MODE_IDLE and s.thrust_n == 0.0 and s.speed_rpm == 0.0
                    and s.program_name == "" for s in states)
+        assert plc.proc.poll() is None
+
+
+def start_plc(node, spin) -> None:
+    start = node.create_client(Trigger, "/plc/start")
+    wait_until(start.service_is_ready, 20, "service /plc/start", spin)
+    future = start.call_async(Trigger.Request())
+    wait_until(future.done, 20, "reply of /plc/start", spin)
+
+
+def test_running_without_a_probe_faults_and_a_nan_reading_faults_naming_the_cause(ros_env, ros_probe):
+    """On the wall clock: a start with no probe ever heard of faults at once (the PLC has been up
+    longer than probe_timeout_sec); with the probe reading, a NaN faults."""
+    from sensor_msgs.msg import Temperature
+
+    from tbm_rig_ros.nodes import topics
+    node, spin = ros_probe
+    states: list[PlcState] = []
+    node.create_subscription(PlcState, "/rig/plc/state", states.append, 10)
+    probe = node.create_publisher(Temperature, "/rig/sensors/thermo_body/temperature", topics.DATA_QOS)
+    with ChildProcess.python("-m", "tbm_rig_ros.nodes.plc", "--ros-args", "-p", "use_sim_time:=false",
+                             "-p", "speed_setpoint_rpm:=20.0", "-p", "probe_timeout_sec:=0.5",
+                             env=ros_env) as plc:
+        wait_until(lambda: probe.get_subscription_count() >= 1 and bool(states), 20,
+                   "the PLC subscribed and publishing", spin)
+        wait_until(lambda: states[-1].header.stamp.sec * 1e9 + states[-1].header.stamp.nanosec
+                   > stamp_ns(states[0]) + 0.6e9, 20, "0.6 s of PLC states", spin)
+        start_plc(node, spin)
+        wait_until(lambda: states[-1].mode == PlcState.MODE_FAULT, 20, "the FAULT", spin)
+        assert states[-1].status.startswith("FAULT: no body probe reading yet, ")
+        assert states[-1].status.endswith(" s after the PLC's first tick (allowed 0.5 s)")
+        assert not any(s.mode == PlcState.MODE_RUNNING and s.speed_rpm > 0.0 for s in states)
+
+        def publish(value_c: float) -> None:
+            msg = Temperature(temperature=value_c)
+            msg.header.stamp = node.get_clock().now().to_msg()
+            probe.publish(msg)
+        publish(25.0)
+        start_plc(node, spin)
+        wait_until(lambda: states[-1].mode == PlcState.MODE_RUNNING and states[-1].speed_rpm > 0.0, 20,
+                   "the PLC running with a probe", spin)
+        publish(float("nan"))
+        wait_until(lambda: states[-1].mode == PlcState.MODE_FAULT, 20, "the FAULT on NaN", spin)
+        assert states[-1].status == "FAULT: body probe reading nan °C is not a number"
+        assert plc.proc.poll() is None
+
+
+def stamp_ns(state) -> int:
+    return state.header.stamp.sec * 1_000_000_000 + state.header.stamp.nanosec
+
+
+def test_in_sim_time_a_tick_with_an_overdue_reading_waits_for_the_probe_then_faults(ros_env, ros_probe):
+    """A lagging probe is waited for (rig time stands still, the tick is answered when the reading
+    comes); a silent one faults when probe_lag_wait_sec of wall time has run out."""
+    import time
+
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import Temperature
+
+    from tbm_rig_ros.nodes import topics
+    node, spin = ros_probe
+    states: list[PlcState] = []
+    node.create_subscription(PlcState, "/rig/plc/state", states.append, topics.DATA_QOS)
+    clock = node.create_publisher(Clock, "/clock", topics.CLOCK_QOS)
+    probe = node.create_publisher(Temperature, "/rig/sensors/thermo_body/temperature", topics.DATA_QOS)
+
+    def at(t_s: float) -> PlcState | None:
+        return next((s for s in states if stamp_ns(s) == round(t_s * 1e9)), None)
+
+    def tick(t_s: float) -> float:
+        msg = Clock()
+        msg.clock.sec, msg.clock.nanosec = divmod(round(t_s * 1e9), 1_000_000_000)
+        clock.publish(msg)
+        return time.monotonic()
+
+    def read(t_s: float, value_c: float = 25.0) -> None:
+        msg = Temperature(temperature=value_c)
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(round(t_s * 1e9), 1_000_000_000)
+        probe.publish(msg)
+
+    with ChildProcess.python("-m", "tbm_rig_ros.nodes.plc", "--ros-args", "-p", "use_sim_time:=true",
+                             "-p", "speed_setpoint_rpm:=20.0", "-p", "probe_lag_wait_sec:=1.5",
+                             env=ros_env) as plc:
+        wait_until(lambda: clock.get_subscription_count() >= 1 and probe.get_subscription_count() >= 1
+                   and node.count_publishers("/rig/plc/state") >= 1, 20, "the PLC wired", spin)
+        start_plc(node, spin)
+        read(0.0)
+        tick(0.0)
+        wait_until(lambda: at(0.0) is not None, 20, "the state at 0 s", spin)
+        assert at(0.0).mode == PlcState.MODE_RUNNING
+        held_at = tick(3.5)                                       # reading 3.5 s old: held
+        wait_until(lambda: time.monotonic() > held_at + 0.3, 5, "0.3 s of wall time", spin)
+        assert at(3.5) is None
+        read(3.4)                                                 # the lagging probe catches up
+        wait_until(lambda: at(3.5) is not None, 1.0, "the held state at 3.5 s", spin)
+        assert at(3.5).mode == PlcState.MODE_RUNNING
+        held_at = tick(7.0)                                       # 3.6 s since 3.4 s, and nothing comes
+        wait_until(lambda: at(7.0) is not None, 20, "the state at 7 s", spin)
+        assert time.monotonic() - held_at >= 1.5
+        assert at(7.0).mode == PlcState.MODE_FAULT
+        assert at(7.0).status == "FAULT: no body probe reading for 3.60 s (allowed 3 s)"
+        assert plc.proc.poll() is None
+
+
+def test_probe_settings_changed_at_run_time_take_effect(ros_env, ros_probe):
+    """`ros2 param set /plc probe_required false` (and a refused timeout) on a running PLC."""
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    node, spin = ros_probe
+    states: list[PlcState] = []
+    node.create_subscription(PlcState, "/rig/plc/state", states.append, 10)
+    with ChildProcess.python("-m", "tbm_rig_ros.nodes.plc", "--ros-args", "-p", "use_sim_time:=false",
+                             "-p", "speed_setpoint_rpm:=20.0", "-p", "probe_timeout_sec:=0.5",
+                             env=ros_env) as plc:
+        params = AsyncParameterClient(node, "/plc")
+        wait_until(lambda: params.services_are_ready(), 20, "the PLC's parameter services", spin)
+        future = params.set_parameters([Parameter("probe_timeout_sec", value=0.01),
+                                        Parameter("probe_required", value=False)])
+        wait_until(future.done, 20, "the reply to set_parameters", spin)
+        refused, accepted = future.result().results
+        assert not refused.successful     # by rclpy's range check in the descriptor, naming it
+        assert refused.reason == "Parameter probe_timeout_sec out of range Min: 0.1, Max: 3600.0, value: 0.01"
+        assert accepted.successful
+        wait_until(lambda: bool(states) and stamp_ns(states[-1]) > stamp_ns(states[0]) + 0.6e9, 20,
+                   "0.6 s of PLC states", spin)
+        start_plc(node, spin)
+        wait_until(lambda: states[-1].mode == PlcState.MODE_RUNNING and states[-1].speed_rpm > 0.0, 20,
+                   "the PLC running without a probe", spin)
+        assert all(s.mode != PlcState.MODE_FAULT for s in states)
         assert plc.proc.poll() is None

@@ -7,10 +7,12 @@ S = 1_000_000_000
 TICK = S // 10
 
 
-def run(logic, until_s, start_s=0.0, temperature=None):
+def run(logic, until_s, start_s=0.0, temperature=25.0):
+    """Ticks every 0.1 s from `start_s` to `until_s`, a probe reading with each."""
     snap = None
     for k in range(round(start_s * 10), round(until_s * 10) + 1):
-        snap = logic.tick(k * TICK, temperature)
+        logic.read_probe(k * TICK, temperature)
+        snap = logic.tick(k * TICK)
     return snap
 
 
@@ -71,7 +73,7 @@ def test_over_temperature_faults():
     logic.run_program(program())
     run(logic, 10.0)
     snap = run(logic, 10.2, start_s=10.1, temperature=130.0)
-    assert snap.mode == Mode.FAULT and "over-temperature" in snap.status
+    assert snap.mode == Mode.FAULT and snap.status == "FAULT: over-temperature: body 130.0 °C > 120 °C"
 
 
 def test_interference_cannot_change_under_load():

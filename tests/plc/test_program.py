@@ -96,3 +96,30 @@ def test_scale_program_shortens_holds_and_cooling_but_not_short_steps():
     assert [s.duration_s for s in scaled.steps] == [30.0, 60.0, 720.0]
     with pytest.raises(PlcInputError, match="factor=0 refused"):
         scale_program(parse_program(SETUP), 0.0)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("steps: [{name: cut, thrust_n: .nan, speed_rpm: 20, duration_s: 5}]",
+     "step 0 (cut): thrust_n=nan refused: not a finite number"),
+    ("steps: [{thrust_n: 5000, speed_rpm: .inf, duration_s: 5}]",
+     "step 0: speed_rpm=inf refused: not a finite number"),
+    ("steps: [{thrust_n: 5000, speed_rpm: 20, clamp_mpa: -.inf, duration_s: 5}]",
+     "step 0: clamp_mpa=-inf refused: not a finite number"),
+    ("steps: [{thrust_n: 5000, speed_rpm: 20, duration_s: .nan}]",
+     "step 0: duration_s=nan refused: not a finite number"),
+    ("steps: [{thrust_n: 5000, speed_rpm: 20, duration_s: .inf}]",
+     "step 0: duration_s=inf refused: not a finite number"),
+    ("steps: [{thrust_n: 0, speed_rpm: 0, interference_um: .nan, duration_s: 5}]",
+     "step 0: interference_um=nan refused: not a finite number"),
+    ("interference_um: -.inf\nsteps: [{thrust_n: 0, speed_rpm: 0, duration_s: 5}]",
+     "program: interference_um=-inf refused: not a finite number"),
+])
+def test_values_that_are_not_finite_are_refused_naming_step_and_field(text, message):
+    with pytest.raises(PlcInputError) as info:
+        parse_program(text)
+    assert str(info.value) == message
+
+
+def test_a_scale_factor_that_is_not_finite_is_refused():
+    with pytest.raises(PlcInputError, match="factor=nan refused"):
+        scale_program(parse_program(SETUP), float("nan"))
