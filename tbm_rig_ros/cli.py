@@ -99,6 +99,8 @@ def _cmd_experiment(args) -> int:
                                 profile=Profile(args.profile))
     except (ExperimentError, PlcInputError, RuntimeError) as exc:
         print(f"tbm-rig experiment: FAILED: {exc}", file=sys.stderr)
+        if (args.out / "bag" / "metadata.yaml").exists():
+            print(f"tbm-rig experiment: the bag up to the failure: {args.out / 'bag'}", file=sys.stderr)
         return 1
     print(f"[experiment] program '{result.program.name}' done in {result.wall_s:.1f} s wall "
           f"for {result.program.duration_s:g} s of rig time")
@@ -170,7 +172,7 @@ def _paper_report(bags: list[Path], out: Path) -> int:
     try:
         report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True))
     except AnalysisError as exc:
-        print(f"tbm-rig analyse: {exc}", file=sys.stderr)
+        print(f"tbm-rig analyse: {' '.join(str(exc).split())}", file=sys.stderr)  # one line
         return 1
     with_paper = [r for r in report.rows if r.paper is not None]
     print(f"[analyse] {len(with_paper)} of {len(report.rows)} comparison rows carry a published number "
@@ -187,7 +189,7 @@ def _analyse(bag: Path, out: Path | None) -> int:
     try:
         analysis = analyse_bag(bag)
     except AnalysisError as exc:
-        print(f"tbm-rig analyse: {exc}", file=sys.stderr)
+        print(f"tbm-rig analyse: {' '.join(str(exc).split())}", file=sys.stderr)  # one line
         return 1
     print(analysis.as_text())
     if out is not None:

@@ -112,8 +112,9 @@ class Conductor:
     def follow_program(self, program: Program, timeout_s: float,
                        progress: Callable[[float, PlcState], None]) -> None:
         """Wait until the PLC reports the program completed and idle; `progress(rig_s, state)`
-        for each new state seen."""
-        seen = [None]
+        for each new state seen. A PLC in FAULT or ESTOP ends the program: ConductorError with
+        the PLC's status (the graph is then shut down and the bag closed, FAULT included)."""
+        seen: list[PlcState | None] = [None]
 
         def done() -> bool:
             plc = self.plc
@@ -121,9 +122,19 @@ class Conductor:
                 return False
             if plc is not seen[0]:
                 seen[0] = plc
-                progress(plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9, plc)
-            return plc.programs_completed >= 1 and plc.mode == Mode.IDLE
+                progress(_rig_s(plc), plc)
+            return plc.mode in (Mode.FAULT, Mode.ESTOP) or (
+                plc.programs_completed >= 1 and plc.mode == Mode.IDLE)
         self.wait_for(done, timeout_s, f"program '{program.name}' to complete")
+        if self.plc.mode in (Mode.FAULT, Mode.ESTOP):
+            self._abandon(program, self.plc)
+
+    def _abandon(self, program: Program, cause: PlcState) -> None:
+        """Let the PLC ramp the cutter down (so that the bag records it), then fail naming why."""
+        self.wait_for(lambda: self.plc.thrust_n == 0.0 and self.plc.speed_rpm == 0.0, 60.0,
+                      "the PLC to ramp thrust and speed to 0")
+        raise ConductorError(f"program '{program.name}' abandoned at rig time {_rig_s(cause):.2f} s: "
+                             f"PLC {Mode(cause.mode).name}: {cause.status}")
 
     def wait_until_drained(self, timeout_s: float) -> None:
         """Two consecutive recorder reports with the same counts after the simulator stopped."""
@@ -133,3 +144,7 @@ class Conductor:
             fresh = self.recorder_reports[seen:]
             return len(fresh) >= 2 and fresh[-1] == fresh[-2]
         self.wait_for(drained, timeout_s, "the recorder to drain")
+
+
+def _rig_s(plc: PlcState) -> float:
+    return plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9
