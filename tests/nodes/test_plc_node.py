@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-rclpy = pytest.importorskip("rclpy")
+import rclpy
 
 from std_srvs.srv import Trigger  # noqa: E402
 from tbm_rig_msgs.msg import PlcState  # noqa: E402

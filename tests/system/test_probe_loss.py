@@ -15,8 +15,6 @@ import signal
 import numpy as np
 import pytest
 
-pytest.importorskip("rclpy")
-
 from tbm_rig_ros.bag import BagReader  # noqa: E402
 from tbm_rig_ros.bag.typestore import typestore_from_bag  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH, prepare_graph  # noqa: E402
