@@ -6,7 +6,8 @@
     tbm-rig play BAG --remap /rig/plc/state:=/replay/plc --clock 100
 
 Exits when the bag has been played (never with --loop); Ctrl-C stops at once. Bad options exit
-with status 2 and a line naming the option and the value; so does a bag that cannot be read.
+with status 2 and a line naming the option and the value; so does a bag that cannot be read or
+whose first message on a played topic does not match its schema (checked before ROS starts).
 """
 
 from __future__ import annotations
@@ -105,9 +106,9 @@ def run(args: argparse.Namespace) -> int:
         if args.wait_for_subscribers < 0:
             raise play.PlayError(f"--wait-for-subscribers {args.wait_for_subscribers} must be >= 0")
         with BagReader(args.bag) as bag:
-            play.select_topics(bag.topics, args.topics)
+            play.check_bag(bag, play.select_topics(bag.topics, args.topics))
     except (play.PlayError, BagError) as exc:
-        print(f"{_PROG}: {exc}", file=sys.stderr)
+        print(f"{_PROG}: {' '.join(str(exc).split())}", file=sys.stderr)  # one line
         return 2
     from tbm_rig_ros.nodes import player
     return player.main(node_args(args))

@@ -10,7 +10,13 @@ The player node (`tbm_rig_ros.nodes.player`) is a thin adapter over these helper
 `wall_offset_ns`       when (wall ns after playback start) a message is due, given the rate
 `bag_time_ns`          the bag time reached after a wall-clock interval (synthesised /clock)
 `playback_qos`         the QoS to offer for a topic from its recorded offered profiles
+`check_bag`            the pre-flight check: the first message of each played topic decodes
+`checked_messages`     the bag's messages to play, each checked against its schema on the way
 =====================  =====================================================================
+
+A bag that is damaged or whose payloads do not match their schemas raises the bag layer's one
+error, `BagError`, naming the bag, the topic, the message and what is wrong: `check_bag` before
+playback starts, `checked_messages` at the first bad message during playback.
 
 All times are integer nanoseconds; `rate` is bag seconds per wall second.
 """
@@ -20,7 +26,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
-from tbm_rig_ros.bag import QosProfile, RawMessage
+from tbm_rig_ros.bag import BagReader, QosProfile, RawMessage
+from tbm_rig_ros.bag.typestore import MessageDecoder
 
 MIN_RATE = 0.01
 MAX_RATE = 100.0
@@ -113,6 +120,22 @@ class PlayWindow:
         """[first, last] log times (ns) to play; last is None when open-ended (inclusive)."""
         first = bag_start_ns + self.start_offset_ns
         return first, None if self.duration_ns is None else first + self.duration_ns
+
+
+def check_bag(reader: BagReader, topics: Iterable[str]) -> None:
+    """BagError unless the first message of each of `topics` reads and decodes (cheap: it loads
+    only the first chunks; damage further on is found by `checked_messages` during playback)."""
+    decoder = MessageDecoder.for_bag(reader)
+    for topic in topics:
+        for raw in reader.messages([topic]):
+            decoder.decode(raw, 1)
+            break
+
+
+def checked_messages(reader: BagReader, topics: Iterable[str]) -> Iterator[RawMessage]:
+    """The messages of `topics` in log-time order, each decoded with its topic's schema before it
+    is handed on: `BagError` at the first that cannot be read or does not match."""
+    return MessageDecoder.for_bag(reader).checked(reader.messages(list(topics)))
 
 
 def window_messages(messages: Iterable[RawMessage], bag_start_ns: int,

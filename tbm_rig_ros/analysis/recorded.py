@@ -14,7 +14,7 @@ import numpy as np
 
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.bag import BagError, BagReader
-from tbm_rig_ros.bag.typestore import typestore_from_bag
+from tbm_rig_ros.bag.typestore import MessageDecoder, numbered
 
 PLC = "tbm_rig_msgs/msg/PlcState"
 BEARING = "tbm_rig_msgs/msg/BearingState"
@@ -29,6 +29,11 @@ GRID_GAP_FACTOR = 1.5
 """An interval longer than this many times a topic's median interval is a time-grid gap."""
 BEARING_FIELDS = ("radial_load_n", "speed_rpm", "interference_um", "body_temperature_c",
                   "roller_temperature_c", "radial_stiffness_n_per_m", "clearance_um")
+
+
+class UnreadableBagError(AnalysisError, BagError):
+    """A bag the analyser cannot read (damaged, or payloads not matching their schemas): both the
+    analysis package's AnalysisError and the bag layer's BagError, whose message it carries."""
 
 
 @dataclass(frozen=True)
@@ -82,22 +87,23 @@ class RecordedRun:
 
 
 def load_run(path: Path) -> RecordedRun:
-    """Read a bag directory; `AnalysisError` if it cannot be read or holds no rig data."""
+    """Read a bag directory; `AnalysisError` if it holds no rig data, `UnreadableBagError` (an
+    AnalysisError and a BagError) if it cannot be read or a payload does not match its schema."""
     try:
         with BagReader(Path(path)) as reader:
             return _load(reader, Path(path))
     except BagError as exc:
-        raise AnalysisError(f"cannot read bag {path}: {exc}") from None
+        raise UnreadableBagError(f"cannot read bag {path}: {exc}") from exc
 
 
 def _load(reader: BagReader, path: Path) -> RecordedRun:
-    store = typestore_from_bag(reader)
+    decoder = MessageDecoder.for_bag(reader)
     types = {name: info.type for name, info in reader.topics.items()}
     decoded: dict[str, list] = {t: [] for t in types}
     sequences: dict[str, list[int]] = {t: [] for t in types}
-    for raw in reader.messages():
+    for number, raw in numbered(reader.messages()):
         if types[raw.topic] in DECODED:
-            decoded[raw.topic].append(store.deserialize_cdr(raw.data, types[raw.topic]))
+            decoded[raw.topic].append(decoder.decode(raw, number))
         sequences[raw.topic].append(raw.sequence)
     stats = {t: _stats(t, types[t], decoded[t], sequences[t]) for t in types}
     by_type = lambda wanted: [t for t in types if types[t] == wanted and decoded[t]]  # noqa: E731

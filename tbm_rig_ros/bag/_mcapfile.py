@@ -1,172 +1,159 @@
 """One MCAP file read defensively: every failure becomes a BagError naming the file.
 
-Index: from the summary section when the file is complete; otherwise (``recover=True``,
-or a writer that left no statistics/chunk index) by walking the records, checking each
-record's length against the file size before reading it, so a damaged file can neither
-hang the reader nor make it allocate absurd buffers. With ``recover=True`` damaged
-records are skipped and noted instead of raising. Messages come out in log-time order
-by a k-way merge over chunks (a chunk is loaded once the merge reaches its start time).
+Index: from the summary section when the file is complete and its summary sound (when the
+Footer stores a summary CRC it must match: a damaged summary is never trusted); otherwise
+(``recover=True`` on an incomplete file, ``walk=True``, or a writer that left no
+statistics/chunk index) by walking the records (``_walk``). Records are parsed strictly
+(``_records``). Messages come out in log-time order by a k-way merge over chunks (a chunk is
+loaded once the merge reaches its start time).
+
+What a strict read checks, so that a file that reads without BagError reads right: a chunk
+the summary names must agree with its ChunkIndex (length, time range, compression) and pass
+its CRC; every record in it must be well-formed; every message's channel must be declared
+and its log time lie in the chunk's range; and a complete pass over a channel's messages
+must find as many as the summary's statistics count. With ``recover=True`` damaged chunks
+are skipped and noted instead of raising.
 """
 
 from __future__ import annotations
 
 import heapq
 import io
-import struct
+import zlib
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO
 
-from mcap.data_stream import ReadDataStream
 from mcap.opcode import Opcode
-from mcap.reader import SeekingReader
-from mcap.records import Channel, Chunk, Message, Metadata, Schema
-from mcap.stream_reader import breakup_chunk
-from mcap.summary import Summary
+from mcap.records import Channel, ChunkIndex, Message, Metadata, MetadataIndex, Schema, Statistics
 
+from ._index import SOURCE_SUMMARY, SOURCE_SUMMARY_NO_CRC, Entry, Index
+from ._records import (
+    FOOTER_RECORD_SIZE,
+    RECORD_HEAD,
+    Malformed,
+    chunk_data,
+    parse_channel,
+    parse_chunk_head,
+    parse_chunk_index,
+    parse_footer,
+    parse_metadata,
+    parse_metadata_index,
+    parse_schema,
+    parse_statistics,
+    split_records,
+)
+from ._walk import absorb_summary_copies, walk
 from .errors import BagError
 
 MAGIC = b"\x89MCAP0\r\n"
-_RECORD_HEAD = struct.Struct("<BQ")
-_FOOTER_RECORD_SIZE = 1 + 8 + 8 + 8 + 4
-_MIN_COMPLETE_SIZE = 2 * len(MAGIC) + _FOOTER_RECORD_SIZE
+_MIN_COMPLETE_SIZE = 2 * len(MAGIC) + FOOTER_RECORD_SIZE
+_FOOTER_CRC_PREFIX = 1 + 8 + 8 + 8  # the Footer's bytes its summary CRC covers
+_SKIPPED_IN_SUMMARY = frozenset({Opcode.ATTACHMENT_INDEX, Opcode.SUMMARY_OFFSET})
 
 
 @dataclass(frozen=True)
-class _Entry:
-    """Where messages sit: a Chunk (or a lone Message) record and its earliest log time."""
+class Summary:
+    """A file's summary section; ``checked``: its CRC was stored and matched."""
 
-    start: int
-    offset: int
-    channels: frozenset[int] | None  # None: unknown, load to find out
-
-
-@dataclass
-class _Index:
-    """What a file holds: schemas, channels, per-channel counts, time range, chunks."""
-
-    schemas: dict[int, Schema] = field(default_factory=dict)
-    channels: dict[int, Channel] = field(default_factory=dict)
-    counts: dict[int, int] = field(default_factory=dict)
-    start: int | None = None
-    end: int | None = None
-    entries: list[_Entry] = field(default_factory=list)
-    metadata: list[Metadata] = field(default_factory=list)
-    damage: list[str] = field(default_factory=list)  # what a tolerant read skipped
-    walked_to: int | None = None  # record walk: offset of the first byte not walked
-    skipped_bytes: int = 0  # record walk: bytes of records skipped as damaged
-    cut_off: bool = False  # record walk: it ended at a record cut off by the end of file
-    data_end: bool = False  # record walk: it reached the DataEnd/Footer record
-
-    def add_messages(self, messages: list[Message], offset: int) -> None:
-        """Count ``messages`` (all from the record at ``offset``) and index that record."""
-        if not messages:
-            return
-        first = min(m.log_time for m in messages)
-        last = max(m.log_time for m in messages)
-        for message in messages:
-            self.counts[message.channel_id] = self.counts.get(message.channel_id, 0) + 1
-        self.start = first if self.start is None else min(self.start, first)
-        self.end = last if self.end is None else max(self.end, last)
-        channels = frozenset(m.channel_id for m in messages)
-        self.entries.append(_Entry(first, offset, channels))
+    schemas: dict[int, Schema]
+    channels: dict[int, Channel]
+    statistics: Statistics | None
+    chunk_indexes: tuple[ChunkIndex, ...]
+    metadata_indexes: tuple[MetadataIndex, ...]
+    checked: bool
 
 
 def _describe(exc: BaseException) -> str:
-    """An exception as text, never empty (mcap's EndOfFile has no message)."""
+    """An exception as text, never empty."""
     return str(exc) or type(exc).__name__
 
 
 def _corrupt(path: Path, where: str, exc: BaseException) -> BagError:
-    """A BagError for a damaged file, keeping the library's exception as the cause."""
+    """A BagError for a damaged file, keeping the underlying exception as the cause."""
     return BagError(f"{path} is corrupt ({where}): {_describe(exc)}")
 
 
-def _read_record(stream: BinaryIO, offset: int, size: int) -> tuple[int, bytes]:
-    """(opcode, body) of the record at ``offset``; refuses records running past ``size``."""
-    if offset + _RECORD_HEAD.size > size:
-        raise EOFError(f"record at byte {offset} is cut off by the end of the file")
+def _read_at(stream: BinaryIO, offset: int, count: int) -> bytes:
     stream.seek(offset)
-    opcode, length = _RECORD_HEAD.unpack(stream.read(_RECORD_HEAD.size))
-    if offset + _RECORD_HEAD.size + length > size:
-        raise EOFError(f"record at byte {offset} ({length} bytes) runs past the end of the file")
-    return opcode, stream.read(length)
+    return stream.read(count)
 
 
-def _chunk_records(body: bytes) -> list[object]:
-    """The records inside a Chunk record body, CRC-checked when the writer stored a CRC."""
-    return breakup_chunk(Chunk.read(ReadDataStream(io.BytesIO(body))), validate_crc=True)
+def read_summary(stream: BinaryIO, size: int) -> Summary | None:
+    """The summary section of a complete file (None if it has none); Malformed if damaged."""
+    footer_offset = size - len(MAGIC) - FOOTER_RECORD_SIZE
+    footer = parse_footer(_read_at(stream, footer_offset, FOOTER_RECORD_SIZE))
+    if footer.summary_start == 0:
+        return None
+    if not len(MAGIC) < footer.summary_start <= footer_offset:
+        raise Malformed(f"Footer puts the summary at byte {footer.summary_start}, outside "
+                        f"the file's {size} bytes")
+    end = footer.summary_offset_start or footer_offset
+    if not footer.summary_start <= end <= footer_offset:
+        raise Malformed(f"Footer puts the summary offsets at byte {end}, outside the summary")
+    data = _read_at(stream, footer.summary_start, footer_offset - footer.summary_start)
+    if footer.summary_crc:
+        crc = zlib.crc32(_read_at(stream, footer_offset, _FOOTER_CRC_PREFIX), zlib.crc32(data))
+        if crc != footer.summary_crc:
+            raise Malformed(f"summary section fails its CRC (stored {footer.summary_crc:#010x}, "
+                            f"computed {crc:#010x})")
+    return _parse_summary(data[:end - footer.summary_start], bool(footer.summary_crc))
 
 
-def _absorb(index: _Index, opcode: int, body: bytes, offset: int) -> None:
-    """Add one data-section record to ``index``."""
-    stream = ReadDataStream(io.BytesIO(body))
-    if opcode == Opcode.SCHEMA:
-        schema = Schema.read(stream)
-        index.schemas[schema.id] = schema
-    elif opcode == Opcode.CHANNEL:
-        channel = Channel.read(stream)
-        index.channels[channel.id] = channel
-    elif opcode == Opcode.MESSAGE:
-        index.add_messages([Message.read(stream, len(body))], offset)
-    elif opcode == Opcode.METADATA:
-        index.metadata.append(Metadata.read(stream))
-    elif opcode == Opcode.CHUNK:
-        records = _chunk_records(body)
-        for record in records:
-            if isinstance(record, Schema):
-                index.schemas[record.id] = record
-            elif isinstance(record, Channel):
-                index.channels[record.id] = record
-        index.add_messages([r for r in records if isinstance(r, Message)], offset)
+def _parse_summary(data: bytes, checked: bool) -> Summary:
+    """The records of a summary section (before its summary offsets)."""
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    chunks: list[ChunkIndex] = []
+    metadata: list[MetadataIndex] = []
+    statistics = None
+    pos = 0
+    while pos < len(data):
+        if pos + RECORD_HEAD.size > len(data):
+            raise Malformed(f"summary record at offset {pos} is cut off")
+        opcode, length = RECORD_HEAD.unpack_from(data, pos)
+        body = data[pos + RECORD_HEAD.size:pos + RECORD_HEAD.size + length]
+        if len(body) != length:
+            raise Malformed(f"summary record at offset {pos} ({length} bytes) runs past the "
+                            "summary")
+        if opcode == Opcode.SCHEMA:
+            schema = parse_schema(body)
+            schemas[schema.id] = schema
+        elif opcode == Opcode.CHANNEL:
+            channel = parse_channel(body)
+            channels[channel.id] = channel
+        elif opcode == Opcode.STATISTICS:
+            statistics = parse_statistics(body)
+        elif opcode == Opcode.CHUNK_INDEX:
+            chunks.append(parse_chunk_index(body))
+        elif opcode == Opcode.METADATA_INDEX:
+            metadata.append(parse_metadata_index(body))
+        elif opcode not in _SKIPPED_IN_SUMMARY and opcode < 0x80:
+            raise Malformed(f"summary record at offset {pos} has opcode {opcode:#04x}, which "
+                            "does not belong in a summary")
+        pos += RECORD_HEAD.size + length
+    return Summary(schemas, channels, statistics, tuple(chunks), tuple(metadata), checked)
 
 
-def scan(stream: BinaryIO, size: int, path: Path, *, tolerant: bool) -> _Index:
-    """Walk the data section record by record.
-
-    ``tolerant``: a record that fails to parse (e.g. a chunk failing its CRC) is skipped
-    and noted; the walk ends at the first record cut off by the end of the file.
-    """
-    index = _Index()
-    offset = len(MAGIC)
-    while offset < size:
-        try:
-            opcode, body = _read_record(stream, offset, size)
-        except Exception as exc:  # cut-off or unreadable record framing: nothing after it
-            if not tolerant:
-                raise _corrupt(path, f"record at byte {offset}", exc) from exc
-            index.damage.append(f"stopped at byte {offset} of {size}: {_describe(exc)}")
-            index.cut_off = True
-            break
-        if opcode in (Opcode.DATA_END, Opcode.FOOTER):
-            index.data_end = True
-            break
-        try:
-            _absorb(index, opcode, body, offset)
-        except Exception as exc:  # the mcap parsers raise many kinds on bad bytes
-            if not tolerant:
-                raise _corrupt(path, f"record at byte {offset}", exc) from exc
-            index.damage.append(f"skipped record at byte {offset}: {_describe(exc)}")
-            index.skipped_bytes += _RECORD_HEAD.size + len(body)
-        offset += _RECORD_HEAD.size + len(body)
-    index.walked_to = offset
-    return index
-
-
-def _index_from_summary(summary: Summary) -> _Index | None:
-    """The index a complete file's summary provides; None if it lacks statistics or chunks."""
+def _index_from_summary(summary: Summary) -> Index | None:
+    """The index a summary provides; None if it lacks statistics or chunk indexes."""
     stats = summary.statistics
     if stats is None or (stats.message_count and not summary.chunk_indexes):
         return None
-    index = _Index(schemas=dict(summary.schemas), channels=dict(summary.channels),
-                   counts=dict(stats.channel_message_counts))
+    index = Index(counts=dict(stats.channel_message_counts), summary_used=True)
+    absorb_summary_copies(index, summary.schemas, summary.channels, _source(summary))
     if stats.message_count:
         index.start, index.end = stats.message_start_time, stats.message_end_time
     for chunk in summary.chunk_indexes:
         channels = frozenset(chunk.message_index_offsets) or None
-        index.entries.append(_Entry(chunk.message_start_time, chunk.chunk_start_offset, channels))
+        index.entries.append(Entry(chunk.message_start_time, chunk.message_end_time,
+                                   chunk.chunk_start_offset, channels, expect=chunk))
     return index
+
+
+def _source(summary: Summary) -> str:
+    return SOURCE_SUMMARY if summary.checked else SOURCE_SUMMARY_NO_CRC
 
 
 def check_magic(stream: BinaryIO, path: Path, recover: bool) -> tuple[int, bool]:
@@ -175,12 +162,11 @@ def check_magic(stream: BinaryIO, path: Path, recover: bool) -> tuple[int, bool]
     size = stream.seek(0, io.SEEK_END)
     if size == 0:
         raise BagError(f"{path} is empty (0 bytes), not an MCAP file")
-    stream.seek(0)
-    head = stream.read(len(MAGIC))
+    head = _read_at(stream, 0, len(MAGIC))
     if head != MAGIC:
         raise BagError(f"{path} is not an MCAP file (starts with {head!r})")
-    stream.seek(max(size - len(MAGIC), 0))
-    complete = size >= _MIN_COMPLETE_SIZE and stream.read(len(MAGIC)) == MAGIC
+    complete = size >= _MIN_COMPLETE_SIZE and \
+        _read_at(stream, size - len(MAGIC), len(MAGIC)) == MAGIC
     if not complete and not recover:
         raise BagError(f"{path} is truncated: it has no MCAP footer, so its writer never "
                        "finished (killed?); open it with recover=True to read the complete "
@@ -194,7 +180,8 @@ class McapFile:
     def __init__(self, path: Path, *, recover: bool = False, walk: bool = False) -> None:
         """Open and index ``path``; BagError if it cannot be read as (allowed) MCAP.
 
-        ``walk``: index by walking the records even if the file has a summary.
+        ``walk``: index by walking the records even if the file has a summary (whose
+        Schema and Channel records and chunk offsets then still count, if it is sound).
         """
         self.path = Path(path)
         self._recover = recover
@@ -204,30 +191,40 @@ class McapFile:
             raise BagError(f"cannot open {self.path}: {exc}") from exc
         try:
             self._size, self.complete = check_magic(self._stream, self.path, recover)
-            self.index = (scan(self._stream, self._size, self.path, tolerant=recover) if walk
-                          else self._build_index(recover))
+            self.index = self._build_index(recover, walk)
         except BaseException:
             self._stream.close()
             raise
 
-    def _seeking_reader(self) -> SeekingReader:
-        """mcap's reader positioned at the start of this file (it checks the magic)."""
-        self._stream.seek(0)
-        return SeekingReader(self._stream, record_size_limit=self._size)
-
-    def _build_index(self, recover: bool) -> _Index:
+    def _build_index(self, recover: bool, force_walk: bool) -> Index:
         """Summary-based index for complete files, else a record walk."""
-        if self.complete:
-            try:
-                summary = self._seeking_reader().get_summary()
-            except Exception as exc:
-                if not recover:
-                    raise _corrupt(self.path, "summary section", exc) from exc
-                summary = None
-            index = _index_from_summary(summary) if summary is not None else None
-            if index is not None:
-                return index
-        return scan(self._stream, self._size, self.path, tolerant=recover)
+        notes: list[str] = []
+        self._summary = self._read_summary(recover, notes) if self.complete else None
+        index = None
+        if self._summary is not None and not force_walk:
+            index = _index_from_summary(self._summary)
+        self._counted = index is not None  # counts from statistics: check them on a full pass
+        if index is None:
+            index = Index()
+            if self._summary is not None:
+                absorb_summary_copies(index, self._summary.schemas, self._summary.channels,
+                                      _source(self._summary))
+                index.summary_used = True
+                index.known_chunks = tuple(sorted(
+                    c.chunk_start_offset for c in self._summary.chunk_indexes))
+            walk(self._stream, self._size, self.path, index, tolerant=recover)
+        index.damage[:0] = notes
+        return index
+
+    def _read_summary(self, recover: bool, notes: list[str]) -> Summary | None:
+        """The summary, or (recovering) None and a note if it is damaged."""
+        try:
+            return read_summary(self._stream, self._size)
+        except Malformed as exc:
+            if not recover:
+                raise _corrupt(self.path, "summary section", exc) from None
+            notes.append(f"summary section unusable ({exc}): used the data section alone")
+            return None
 
     @property
     def size(self) -> int:
@@ -240,44 +237,121 @@ class McapFile:
 
     def metadata_records(self) -> list[Metadata]:
         """The file's Metadata records (e.g. rosbag2's ``serialized_metadata``)."""
-        if self.index.metadata or not self.complete:
+        if self._summary is None or self.index.metadata:
             return list(self.index.metadata)
         try:
-            return list(self._seeking_reader().iter_metadata())
-        except Exception as exc:
-            raise _corrupt(self.path, "metadata records", exc) from exc
+            return [self._metadata_at(m) for m in self._summary.metadata_indexes]
+        except Malformed as exc:
+            raise _corrupt(self.path, "metadata records", exc) from None
 
-    def _load(self, entry: _Entry) -> list[Message]:
-        """The messages of the record an entry points to (none, noted, if damaged and
-        recovering)."""
+    def _metadata_at(self, where: MetadataIndex) -> Metadata:
+        record = _read_at(self._stream, where.offset, where.length)
+        if len(record) != where.length or where.length < RECORD_HEAD.size:
+            raise Malformed(f"Metadata record at byte {where.offset} runs past the file")
+        opcode, length = RECORD_HEAD.unpack_from(record)
+        if opcode != Opcode.METADATA or RECORD_HEAD.size + length != where.length:
+            raise Malformed(f"no Metadata record of {where.length} bytes at byte {where.offset}")
+        return parse_metadata(record[RECORD_HEAD.size:])
+
+    def _load(self, entry: Entry) -> list[Message]:
+        """The messages of an entry (none, noted, if damaged and recovering)."""
         try:
-            opcode, body = _read_record(self._stream, entry.offset, self._size)
-            if opcode == Opcode.MESSAGE:
-                return [Message.read(ReadDataStream(io.BytesIO(body)), len(body))]
-            if opcode != Opcode.CHUNK:
-                raise ValueError(f"expected a Chunk record, found opcode {opcode:#04x}")
-            return [r for r in _chunk_records(body) if isinstance(r, Message)]
-        except Exception as exc:
+            if entry.span is None:
+                return self._load_indexed_chunk(entry)
+            data = _read_at(self._stream, entry.span[0], entry.span[1] - entry.span[0])
+            if entry.head is not None:
+                data = chunk_data(entry.head, data, exact_size=not self._recover)
+            records, _, _ = split_records(data)
+            return [r for r, _ in records if isinstance(r, Message)][:entry.keep]
+        except Malformed as exc:
             if not self._recover:
-                raise _corrupt(self.path, f"chunk at byte {entry.offset}", exc) from exc
-            self.index.damage.append(f"skipped chunk at byte {entry.offset}: {_describe(exc)}")
+                raise _corrupt(self.path, f"chunk at byte {entry.offset}", exc) from None
+            self.index.damage.append(f"skipped chunk at byte {entry.offset}: {exc}")
             return []
+
+    def load(self, entry: Entry) -> list[Message]:
+        """The messages of one entry in record order (BagError if damaged, unless recovering)."""
+        return self._load(entry)
+
+    def _load_indexed_chunk(self, entry: Entry) -> list[Message]:
+        """The messages of the chunk a ChunkIndex names, checked against that index."""
+        expect = entry.expect
+        assert expect is not None  # noqa: S101 - summary entries always carry their index
+        head_bytes = _read_at(self._stream, entry.offset, RECORD_HEAD.size)
+        if len(head_bytes) < RECORD_HEAD.size:
+            raise Malformed("the chunk index points past the end of the file")
+        opcode, length = RECORD_HEAD.unpack(head_bytes)
+        if opcode != Opcode.CHUNK:
+            raise Malformed(f"expected a Chunk record, found opcode {opcode:#04x}")
+        if RECORD_HEAD.size + length != expect.chunk_length:
+            raise Malformed(f"the Chunk record is {RECORD_HEAD.size + length} bytes, its chunk "
+                            f"index says {expect.chunk_length}")
+        body = _read_at(self._stream, entry.offset + RECORD_HEAD.size, length)
+        if len(body) != length:
+            raise Malformed(f"the Chunk record ({length} bytes) runs past the end of the file")
+        head = parse_chunk_head(body)
+        if not head.consistent_with(length):
+            raise Malformed(f"its record length {length} and its records' length "
+                            f"{head.records_length} disagree")
+        said = (head.start, head.end, head.compression)
+        if said != (expect.message_start_time, expect.message_end_time, expect.compression):
+            raise Malformed(f"its head says (start, end, compression) = {said}, its chunk index "
+                            f"{(expect.message_start_time, expect.message_end_time, expect.compression)}")
+        records, _, _ = split_records(chunk_data(head, body[head.head_size:]))
+        messages = [r for r, _ in records if isinstance(r, Message)]
+        for message in messages:
+            self._check_message(message, head.start, head.end)
+        return messages
+
+    def _check_message(self, message: Message, start: int, end: int) -> None:
+        """Malformed unless the message's channel is declared and its time in range."""
+        if message.channel_id not in self.index.channels:
+            raise Malformed(f"a message on channel {message.channel_id}, which the file does "
+                            "not declare")
+        if not start <= message.log_time <= end:
+            raise Malformed(f"a message logged at {message.log_time} ns, outside the chunk's "
+                            f"range [{start}, {end}] ns")
 
     def messages(self, channel_ids: frozenset[int] | None = None) -> Iterator[Message]:
         """Messages of ``channel_ids`` (None: all) in log-time order, file order on ties."""
+        for message, _ in self.tagged_messages(channel_ids):
+            yield message
+
+    def tagged_messages(self, channel_ids: frozenset[int] | None = None
+                        ) -> Iterator[tuple[Message, bool]]:
+        """(message, verified) like :meth:`messages`; verified: a CRC vouches for its bytes."""
         entries = sorted((e for e in self.index.entries
                           if channel_ids is None or e.channels is None
                           or not e.channels.isdisjoint(channel_ids)),
                          key=lambda e: (e.start, e.offset))
-        heap: list[tuple[int, int, Message]] = []
-        tiebreak = 0
-        position = 0
+        heap: list[tuple[int, int, Message, bool]] = []
+        counted: dict[int, int] = {}
+        tiebreak = position = 0
         while position < len(entries) or heap:
             while position < len(entries) and (not heap or entries[position].start <= heap[0][0]):
-                for message in self._load(entries[position]):
+                entry = entries[position]
+                for message in self._load(entry):
                     if channel_ids is None or message.channel_id in channel_ids:
-                        heapq.heappush(heap, (message.log_time, tiebreak, message))
+                        heapq.heappush(heap, (message.log_time, tiebreak, message, entry.verified))
                         tiebreak += 1
                 position += 1
             if heap:
-                yield heapq.heappop(heap)[2]
+                _, _, message, verified = heapq.heappop(heap)
+                counted[message.channel_id] = counted.get(message.channel_id, 0) + 1
+                yield message, verified
+        self._check_counts(channel_ids, counted)
+
+    def _check_counts(self, channel_ids: frozenset[int] | None, counted: dict[int, int]) -> None:
+        """After a full pass: BagError unless the chunks held what the statistics count."""
+        if not self._counted or self._recover:
+            return
+        wanted = set(self.index.counts) | set(counted) if channel_ids is None else channel_ids
+        for channel_id in sorted(wanted):
+            stated, found = self.index.counts.get(channel_id, 0), counted.get(channel_id, 0)
+            if stated != found:
+                channel = self.index.channels.get(channel_id)
+                topic = f" ({channel.topic})" if channel else ""
+                raise BagError(f"{self.path} is corrupt (summary statistics): they count "
+                               f"{stated} messages on channel {channel_id}{topic}, its chunks "
+                               f"hold {found}")
+

@@ -5,7 +5,8 @@ Serialization Format: ...``) is rosbag2's. Counts, times and files come from the
 files themselves; ``ROS Distro`` and custom data from metadata.yaml. Two additions: the
 times carry the exact nanoseconds, and each topic is followed by its offered QoS profiles.
 Dates are local time, as rosbag2 prints them (``time.localtime``). Every chunk is read
-(CRC-checked), so a damaged file is reported rather than summarised.
+(CRC-checked) and every message decoded with its topic's schema, so a damaged file or a
+schema that does not match its payloads is reported (BagError) rather than summarised.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from pathlib import Path
 from .metadata import NO_MESSAGES_START_NS
 from .qos import DURATION_INFINITE_NS, QosProfile
 from .reader import BagReader
+from .typestore import MessageDecoder
 
 _INDENT = 19
 _NS_PER_S = 1_000_000_000
@@ -74,8 +76,8 @@ def bag_info(path: Path | str) -> str:
         topics = list(reader.topics.values())
         size = sum(p.stat().st_size for p in reader.file_paths)
         names = [p.name for p in reader.file_paths]
-        for _ in reader.messages():  # reads every chunk: a damaged one raises BagError
-            pass
+        for _ in MessageDecoder.for_bag(reader).checked(reader.messages()):
+            pass  # reads every chunk and decodes every message: BagError at the first bad one
     empty = files.message_count == 0 or files.starting_time_ns == NO_MESSAGES_START_NS
     start = 0 if empty else files.starting_time_ns
     out = [""]

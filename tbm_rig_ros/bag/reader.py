@@ -142,9 +142,12 @@ class BagReader:
     """Reader over a rosbag2 bag directory or a single ``.mcap`` file (a context manager).
 
     ``recover=True`` also reads files whose writer never finished (SIGKILL, power loss) or
-    that are damaged: chunks that fail to parse or fail their CRC are skipped, reading
-    stops at the record cut off by the end of the file, and ``recovery_notes`` says what
-    was lost. Without it such files raise BagError.
+    that are damaged: chunks that fail to parse or fail their CRC are skipped, the whole
+    records of a chunk cut off by the end of the file and Message records outside chunks
+    are read (unchecked: no CRC covers them), and ``recovery_notes`` says what was lost.
+    Without it such files raise BagError. Payloads are not decoded here: decode them with
+    :class:`~tbm_rig_ros.bag.typestore.MessageDecoder`, which raises BagError (naming the
+    topic and the message) for a payload that does not match its schema.
     """
 
     def __init__(self, path: Path | str, *, recover: bool = False) -> None:
@@ -184,7 +187,8 @@ class BagReader:
             if text:
                 try:
                     return metadata_from_dict(_yaml.load(text))
-                except (BagError, yaml.YAMLError, TypeError) as exc:
+                except (BagError, yaml.YAMLError, TypeError, ValueError, KeyError,
+                        AttributeError) as exc:
                     raise BagError(f"{self._files[0].path}: bad embedded rosbag2 metadata: "
                                    f"{exc}") from exc
         return self._summary_metadata()

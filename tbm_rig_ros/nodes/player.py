@@ -109,10 +109,11 @@ class PlayerNode(Node):
             if recorded_clock and wanted and rig_topics.CLOCK not in wanted:
                 wanted.append(rig_topics.CLOCK)
             self.topics = play.select_topics(bag_topics, wanted)
+            play.check_bag(self.reader, self.topics)
             names = play.apply_remaps(self.topics, play.parse_remaps(p["remap"]))
             self.window = play.PlayWindow.from_seconds(p["start_offset_sec"], p["playback_duration_sec"])
             self.rate = play.check_rate(p["rate"])
-        except play.PlayError as exc:
+        except (play.PlayError, BagError) as exc:
             raise SystemExit(f"player: {exc}") from None
         self.publishers_by_topic = {}
         for topic in self.topics:
@@ -150,6 +151,9 @@ class PlayerNode(Node):
             if not self._stop.is_set():
                 self._wait_acked()
                 self.get_logger().info(f"finished: {self.played} messages played")
+        except BagError as exc:  # damage or a payload not matching its schema, met while playing
+            if not self._stop.is_set():
+                self.get_logger().error(f"playback stopped: {exc}")
         except Exception as exc:  # noqa: BLE001 - reported, then the node stops
             if not self._stop.is_set():
                 self.get_logger().error(f"playback failed: {exc!r}")
@@ -177,7 +181,8 @@ class PlayerNode(Node):
     def _play_once(self) -> bool:
         """One pass over the window; False if stopped."""
         start_ns = self.reader.metadata.starting_time_ns
-        messages = play.window_messages(self.reader.messages(self.topics), start_ns, self.window)
+        messages = play.window_messages(play.checked_messages(self.reader, self.topics), start_ns,
+                                        self.window)
         self.get_logger().info(f"playing {self.topics} at rate {self.rate:g}")
         first_log_ns = t0 = None
         for msg in messages:

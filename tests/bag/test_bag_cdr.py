@@ -83,7 +83,7 @@ def test_reading_past_the_end():
 
 
 def test_matches_rclpy_serialization():
-    serialization = pytest.importorskip("rclpy.serialization")
+    from rclpy import serialization
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Temperature
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import struct
 from pathlib import Path
 
 import pytest
@@ -40,12 +41,16 @@ def read_three_ways(path: Path) -> list[tuple[str, int]]:
 
 @pytest.fixture()
 def killed(tmp_path, fake_temperature_cdr):
-    """(copied bag of a writer still open, messages written, log time of the last flush)."""
-    writer = BagWriter(tmp_path / "live", flush_period_ns=PERIOD, chunk_size=4096)
+    """(copied bag of a writer still open, messages written); the writer flushes by wall time,
+    which here advances with the log time (10 ms per message)."""
+    clock = {"now_ns": 0}
+    writer = BagWriter(tmp_path / "live", flush_period_ns=PERIOD, chunk_size=4096,
+                       monotonic_ns=lambda: clock["now_ns"])
     writer.add_topic("/rig/temp", "sensor_msgs/msg/Temperature", [QosProfile(depth=7)])
     writer.add_topic("/clock", "rosgraph_msgs/msg/Clock", [QosProfile()])
     written = []
     for i in range(137):
+        clock["now_ns"] = i * 10 * MS
         writer.write("/rig/temp", fake_temperature_cdr(float(i)), T0 + i * 10 * MS, sequence=i)
         written.append(("/rig/temp", T0 + i * 10 * MS))
         if i % 4 == 0:
@@ -94,20 +99,41 @@ def test_healthy_bag_is_untouched(tmp_path, make_two_topic_bag):
     assert {p.name: p.read_bytes() for p in path.iterdir()} == before
 
 
+def complete_records_before(data: bytes, chunk, cut: int) -> int:
+    """How many Message records of an uncompressed chunk end at or before byte ``cut``
+    (parsed here with struct, independently of the bag package)."""
+    pos = chunk.chunk_start_offset + 9 + 8 + 8 + 8 + 4 + 4 + 8  # no compression name
+    end = chunk.chunk_start_offset + chunk.chunk_length
+    count = 0
+    while pos < end:
+        opcode, length = struct.unpack_from("<BQ", data, pos)
+        pos += 9 + length
+        count += opcode == 0x05 and pos <= cut
+    return count
+
+
 def test_cut_mid_chunk(tmp_path, make_two_topic_bag):
+    """The chunk cut by the end of the file keeps the messages whose records are whole."""
     path = make_two_topic_bag(tmp_path / "c", count=40, chunk_size=400)
     file = path / "c_0.mcap"
     original = file.read_bytes()
+    with BagReader(path) as bag:
+        written = [(m.topic, m.log_time_ns) for m in bag.messages()]  # = file order here
     with file.open("rb") as stream:
         chunks = make_reader(stream).get_summary().chunk_indexes
     cut = chunks[3].chunk_start_offset + chunks[3].chunk_length // 2
     file.write_bytes(original[:cut])
+    whole = complete_records_before(original, chunks[3], cut)
+    before = sum(complete_records_before(original, c, len(original)) for c in chunks[:3])
+    assert whole > 0
     report = recover_bag(path)
     (entry,) = report.files
-    assert entry.last_chunk_lost and entry.bytes_dropped == cut - chunks[3].chunk_start_offset
+    assert entry.last_chunk_lost and entry.salvaged == whole
+    assert entry.messages_recovered == before + whole
+    assert 0 < entry.bytes_dropped < chunks[3].chunk_length // 2
+    assert any("salvaged" in note for note in entry.notes)
     assert (path / "c_0.mcap.damaged").read_bytes() == original[:cut]  # nothing deleted
-    got = read_three_ways(path)
-    assert len(got) == entry.messages_recovered > 0
+    assert read_three_ways(path) == written[:before + whole]
     assert read_metadata(path).custom_data == {"rig": "tbm-a", "run": "7"}
 
 

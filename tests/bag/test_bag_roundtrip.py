@@ -9,10 +9,10 @@ from typing import NamedTuple
 import numpy as np
 import pytest
 
-serialization = pytest.importorskip("rclpy.serialization", reason="needs rclpy (ROS wheels)")
-AccelBlock = pytest.importorskip("tbm_rig_msgs.msg").AccelBlock
-Temperature = pytest.importorskip("sensor_msgs.msg").Temperature
-Clock = pytest.importorskip("rosgraph_msgs.msg").Clock
+from rclpy import serialization  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import Temperature  # noqa: E402
+from tbm_rig_msgs.msg import AccelBlock  # noqa: E402
 
 from mcap.reader import make_reader  # noqa: E402
 from mcap_ros2.decoder import DecoderFactory  # noqa: E402

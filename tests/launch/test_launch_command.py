@@ -1,7 +1,6 @@
 """node_command / format_parameter_value: the exact argv, and values rcl types correctly."""
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 import os
@@ -113,7 +112,6 @@ rclpy.shutdown()
 """
 
 
-@pytest.mark.skipif(importlib.util.find_spec("rclpy") is None, reason="rclpy not installed")
 def test_rcl_reads_parameters_back_with_their_type() -> None:
     """The real parser, in a child process (the launcher itself never imports rclpy)."""
     params = {f"rt.p{i}": value for i, (value, _, _) in enumerate(ROUND_TRIP)}

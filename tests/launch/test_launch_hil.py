@@ -217,7 +217,6 @@ def test_up_refuses_an_unknown_node_with_exit_code_2(started, capsys) -> None:
 # -- the contract table against the nodes' own names (needs the ROS packages) ------------------
 
 def test_contract_topics_and_types_match_the_nodes() -> None:
-    pytest.importorskip("rclpy")
     from tbm_rig_ros.nodes import topics
     from tbm_rig_ros.nodes.runtime import message_class
 
@@ -232,7 +231,6 @@ def test_contract_topics_and_types_match_the_nodes() -> None:
 
 
 def test_contract_parameters_are_parameters_of_the_nodes() -> None:
-    pytest.importorskip("rclpy")
     for module, role in ROLES.items():
         node_module = importlib.import_module(module)
         specs = node_module.SPECS if hasattr(node_module, "SPECS") else node_module._specs()

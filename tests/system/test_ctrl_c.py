@@ -1,16 +1,16 @@
-"""Ctrl-C on the long-running CLI commands: a clean stop, exit 130, no traceback, and a bag whose
-metadata.yaml and MCAP summary agree (`tbm-rig experiment` stops its graph on the way out)."""
+"""Ctrl-C on `tbm-rig experiment`: a clean stop, exit 130, no traceback, and a bag whose
+metadata.yaml and MCAP summary agree (the experiment stops its graph on the way out). The other
+commands: tests/test_cli_interrupt.py."""
 
 from __future__ import annotations
 
 import os
 import signal
-import time
 
 import pytest
 from conftest import unique_domain_id
 from mcap.reader import make_reader
-from waiting import ChildProcess, wait_until
+from waiting import ChildProcess
 
 from tbm_rig_ros.bag import BagReader, read_metadata
 
@@ -47,15 +47,3 @@ def test_ctrl_c_during_an_experiment_stops_the_graph_and_closes_the_bag(tmp_path
     assert meta.message_count == stated == read > 0
     for topic in meta.topics:
         assert meta.custom_data[f"recorder.written.{topic.name}"] == str(topic.message_count)
-
-
-def test_ctrl_c_during_a_pure_computation_exits_130_without_traceback(tmp_path):
-    with cli("dynamics", "--out", str(tmp_path / "dyn")) as child:
-        moment = time.monotonic() + 4.0  # imports done, computing (the command takes ≈ 40 s)
-        wait_until(lambda: time.monotonic() >= moment, 10, "the interrupt moment",
-                   lambda: time.sleep(0.01))
-        assert child.proc.poll() is None, child.output()
-        code = interrupt(child)
-        output = child.output()
-    assert code == 130, output
-    assert "Traceback" not in output and "tbm-rig: interrupted" in output
