@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import re
 import signal
 import subprocess
 import sys
 import threading
 import time
-from typing import Callable
+from typing import Any, Callable
 
 
 def wait_until(condition: Callable[[], bool], timeout_s: float, what: str,
@@ -97,3 +99,46 @@ def run_tbm_rig(*args: str, timeout_s: float = 180.0) -> str:
         child.stop()
     assert child.proc.returncode == 0, child.output()
     return child.output()
+
+
+@contextlib.contextmanager
+def isolated_ros_env():
+    """This process (a conductor) and the graph's nodes in a domain of their own, localhost."""
+    from conftest import unique_domain_id
+    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
+    os.environ.update(ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    try:
+        yield
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
+def rig_s(plc) -> float:
+    """Rig time (s) of a PlcState's header stamp."""
+    return plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9
+
+
+def run_within(function: Callable[[], Any], limit_s: float) -> Any:
+    """Run ``function`` in a thread; fail the test if it has not returned within ``limit_s``
+    (a plugin-free guard against hangs). Its result, or its exception, is handed back."""
+    import pytest
+    outcome: dict[str, Any] = {}
+
+    def target() -> None:
+        try:
+            outcome["value"] = function()
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the test thread
+            outcome["error"] = exc
+
+    worker = threading.Thread(target=target, daemon=True)
+    worker.start()
+    worker.join(limit_s)
+    if worker.is_alive():
+        pytest.fail(f"did not return within {limit_s} s (hang)")
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome.get("value")

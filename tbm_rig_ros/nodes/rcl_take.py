@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
-from dataclasses import dataclass
+from collections.abc import Iterator
 from pathlib import Path
+from typing import NamedTuple
 
 RCL_RET_OK = 0
 RCL_RET_SUBSCRIPTION_TAKE_FAILED = 401  # rcl/types.h: nothing to take
@@ -44,9 +45,9 @@ class _MessageInfo(ctypes.Structure):
                 ("publisher_gid", _Gid), ("from_intra_process", ctypes.c_bool)]
 
 
-@dataclass(frozen=True)
-class Taken:
-    """One message as taken: CDR bytes, publisher GID, its sequence number, send time (ns)."""
+class Taken(NamedTuple):
+    """One message as taken: CDR bytes, publisher GID, its sequence number, send time (ns).
+    A tuple, not a dataclass: built once per message at tens of thousands per second."""
 
     data: bytes
     publisher_gid: bytes
@@ -111,20 +112,33 @@ class SerializedTaker:
 
     def take(self) -> Taken | None:
         """The next queued message, or None if there is none."""
-        handle = self._subscription.handle
+        return next(self.take_queued(1), None)
+
+    def take_queued(self, limit: int | None) -> Iterator[Taken]:
+        """The queued messages, up to `limit` (None: all), each as it is taken."""
+        handle, rcl = self._subscription.handle, self._rcl
+        take, message, info = rcl.take, self._message, self._info
+        message_ref, info_ref = ctypes.byref(message), ctypes.byref(info)
+        gid_address = ctypes.addressof(info.publisher_gid.data)
+        taken = 0
         with handle:
-            ret = self._rcl.take(handle.pointer, ctypes.byref(self._message),
-                                 ctypes.byref(self._info), None)
-        if ret != RCL_RET_OK:
-            self._rcl.reset_error()
-            if ret == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
-                return None
+            pointer = handle.pointer
+            while limit is None or taken < limit:
+                ret = take(pointer, message_ref, info_ref, None)
+                if ret != RCL_RET_OK:
+                    self._failed(ret)
+                    return
+                taken += 1
+                yield Taken(ctypes.string_at(message.buffer, message.buffer_length),
+                            ctypes.string_at(gid_address, RMW_GID_STORAGE_SIZE),
+                            info.publication_sequence_number, info.source_timestamp)
+
+    def _failed(self, ret: int) -> None:
+        """Nothing to take (the normal end of a drain), or an rcl error."""
+        self._rcl.reset_error()
+        if ret != RCL_RET_SUBSCRIPTION_TAKE_FAILED:
             raise RuntimeError(f"rcl_take_serialized_message on {self._subscription.topic_name} "
                                f"returned {ret}")
-        info = self._info
-        return Taken(ctypes.string_at(self._message.buffer, self._message.buffer_length),
-                     bytes(info.publisher_gid.data), int(info.publication_sequence_number),
-                     int(info.source_timestamp))
 
     def close(self) -> None:
         """Free the take buffer (idempotent)."""

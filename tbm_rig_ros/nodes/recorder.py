@@ -34,7 +34,6 @@ from __future__ import annotations
 import re
 import struct
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -175,18 +174,12 @@ class RecorderNode(Node):
         """Take and write up to `limit` queued messages of `topic` (None: all there are)."""
         counts, writer = self.counts[topic], self.writer
         is_clock = topic == topics.CLOCK and self.sim_time
-        taken = 0
-        while limit is None or taken < limit:
-            message = taker.take()
-            if message is None:
-                return
-            taken += 1
+        for data, gid, sequence, source_ns in taker.take_queued(limit):
             if is_clock:
-                self.rig_now_ns = clock_ns(message.data)
-            counts.on_received(message.publisher_gid, message.sequence)
+                self.rig_now_ns = clock_ns(data)
+            counts.on_received(gid, sequence)
             try:
-                writer.write(topic, message.data, self.now_ns(), message.source_timestamp_ns,
-                             message.sequence % _UINT32)
+                writer.write(topic, data, self.now_ns(), source_ns, sequence % _UINT32)
             except BagError as exc:
                 self._report_write_failure(topic, exc)
                 continue

@@ -4,40 +4,17 @@ from here, which works whatever pytest import mode the project uses)."""
 from __future__ import annotations
 
 import struct
-import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import pytest
+from waiting import run_within
 
 from tbm_rig_ros.bag import BagWriter, QosProfile
 
 S = 1_000_000_000
 T0 = 1_700_000_000 * S  # a plausible epoch time (ns); tests repeat these two constants
-
-
-def _run_quickly(function: Callable[[], Any], limit_s: float = 5.0) -> Any:
-    """Run ``function`` in a thread; fail the test if it has not returned within ``limit_s``.
-
-    A plugin-free guard against hangs: the result (or exception) is handed back.
-    """
-    outcome: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            outcome["value"] = function()
-        except BaseException as exc:  # noqa: BLE001 - re-raised in the test thread
-            outcome["error"] = exc
-
-    worker = threading.Thread(target=target, daemon=True)
-    worker.start()
-    worker.join(limit_s)
-    if worker.is_alive():
-        pytest.fail(f"did not return within {limit_s} s")
-    if "error" in outcome:
-        raise outcome["error"]
-    return outcome.get("value")
 
 
 def _fake_temperature_cdr(value: float) -> bytes:
@@ -63,7 +40,7 @@ def _write_two_topic_bag(path: Path, count: int = 5, **writer_args: Any) -> Path
 @pytest.fixture()
 def run_quickly() -> Callable[..., Any]:
     """``run_quickly(fn, limit_s=5.0)``: call fn, failing the test if it hangs."""
-    return _run_quickly
+    return lambda function, limit_s=5.0: run_within(function, limit_s)
 
 
 @pytest.fixture()

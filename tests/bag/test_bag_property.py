@@ -15,7 +15,6 @@ import io
 import shutil
 import struct
 import tempfile
-import threading
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -24,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from waiting import run_within
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from mcap.records import Chunk, Message
@@ -154,26 +154,6 @@ def _report_cases():
           f"in {time.monotonic() - started:.1f} s")
 
 
-def _within_limit(function: Callable[[], Any]) -> Any:
-    """Run ``function`` in a thread; fail if it has not returned within CASE_LIMIT_S."""
-    outcome: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            outcome["value"] = function()
-        except BaseException as exc:  # noqa: BLE001 - re-raised in the test thread
-            outcome["error"] = exc
-
-    worker = threading.Thread(target=target, daemon=True)
-    worker.start()
-    worker.join(CASE_LIMIT_S)
-    if worker.is_alive():
-        pytest.fail(f"a reader did not return within {CASE_LIMIT_S} s (hang)")
-    if "error" in outcome:
-        raise outcome["error"]
-    return outcome.get("value")
-
-
 def _write_case(data: bytes, yaml: bytes, file_name: str) -> Path:
     directory = Path(tempfile.mkdtemp(dir=ROOT)) / "bag"
     directory.mkdir()
@@ -227,7 +207,7 @@ def _run(base: Base, data: bytes, kind: str) -> tuple[Outcome, Path]:
     CASES[f"{kind} on {base.name}"] += 1
     directory = _write_case(data, base.yaml, base.file_name)
     try:
-        outcome = _within_limit(lambda: _run_readers(directory))
+        outcome = run_within(lambda: _run_readers(directory), CASE_LIMIT_S)
     finally:
         shutil.rmtree(directory.parent, ignore_errors=True)
     CASES[f"{kind}: strict read " + ("BagError" if isinstance(outcome.strict, BagError)
@@ -376,7 +356,7 @@ def test_mismatched_schema(data):
         if cut is not None:
             file = directory / "bag_0.mcap"
             file.write_bytes(file.read_bytes()[:int(file.stat().st_size * cut)])
-        outcome = _within_limit(lambda: _run_readers(directory))
+        outcome = run_within(lambda: _run_readers(directory), CASE_LIMIT_S)
     finally:
         shutil.rmtree(directory.parent, ignore_errors=True)
     if not isinstance(outcome.recovered, BagError):

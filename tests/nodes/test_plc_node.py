@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import pytest
-
-import rclpy
-
 from std_srvs.srv import Trigger  # noqa: E402
 from tbm_rig_msgs.msg import PlcState  # noqa: E402
 from waiting import ChildProcess, wait_until  # noqa: E402

@@ -3,11 +3,10 @@ the bag records it (mode ESTOP, the latch, the ramp, the abandoned program)."""
 
 from __future__ import annotations
 
-import contextlib
-import os
 
 import numpy as np
 import pytest
+from waiting import isolated_ros_env, rig_s
 
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH, prepare_graph  # noqa: E402
@@ -27,26 +26,6 @@ steps:
   - {name: unload, thrust_n: 0, speed_rpm: 0, duration_s: 1}
 """)
 ESTOP_RAMP_N_PER_S = 8000.0  # the PLC's default estop_thrust_ramp_n_per_s
-
-
-@contextlib.contextmanager
-def isolated_ros_env():
-    """This process (the conductor) and the graph's nodes in a domain of their own, localhost."""
-    from conftest import unique_domain_id
-    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
-    os.environ.update(ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    try:
-        yield
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
-
-
-def rig_s(plc) -> float:
-    return plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9
 
 
 @pytest.fixture(scope="module")

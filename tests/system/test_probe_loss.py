@@ -7,13 +7,13 @@ rig time lags by seconds under load)."""
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import os
 import signal
 
 import numpy as np
 import pytest
+from waiting import isolated_ros_env, rig_s
 
 from tbm_rig_ros.bag import BagReader  # noqa: E402
 from tbm_rig_ros.bag.typestore import typestore_from_bag  # noqa: E402
@@ -40,26 +40,6 @@ FAULT_THRUST_N_PER_S = 8000.0   # a FAULT ramps at the e-stop rates: estop_thrus
 FAULT_SPEED_RPM_PER_S = 40.0    # and Ramps.estop_speed_rpm_per_s
 PLC_STATE, TEMPERATURE = "/rig/plc/state", "/rig/sensors/thermo_body/temperature"
 LAG_SLACK_S = 0.5               # how far (rig s) the probe and the conductor may lag behind the simulator
-
-
-@contextlib.contextmanager
-def isolated_ros_env():
-    """This process (the conductor) and the graph's nodes in a domain of their own, localhost."""
-    from conftest import unique_domain_id
-    saved = {k: os.environ.get(k) for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
-    os.environ.update(ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
-    try:
-        yield
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
-
-
-def rig_s(plc) -> float:
-    return plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9
 
 
 def probe_loss_graph(out):

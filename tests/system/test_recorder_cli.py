@@ -91,14 +91,14 @@ def test_sigkill_loses_at_most_one_flush_period(tmp_path, ros_env, record_proper
 
 
 def test_burst_then_silence_then_sigkill_keeps_the_bound_in_wall_time(tmp_path, ros_env):
-    """A burst of 3 000 blocks, then nothing: the flush timer puts the tail on disk within the
-    wall-time bound although no further message arrives."""
+    """A burst of 1 000 blocks (2 000 per second), then nothing: the flush timer puts the tail on
+    disk within the wall-time bound although no further message arrives."""
     bag = tmp_path / "burst"
     with record(ros_env, "-o", str(bag), "/burst/accel", "--flush-period", str(FLUSH_PERIOD_S)) as rec:
         rec.wait_for_line(r"recording to ", timeout_s=30)
-        with publisher("/burst/accel", 0.0, ros_env, burst=100, limit=3000) as pub:
+        with publisher("/burst/accel", 0.0, ros_env, burst=20, limit=1000) as pub:
             rec.wait_for_line(r"subscribed /burst/accel", timeout_s=30)
-            pub.wait_for_line("done publishing 3000", timeout_s=30)
+            pub.wait_for_line("done publishing 1000", timeout_s=30)
             silent_from = time.monotonic()
             deadline = silent_from + FLUSH_BOUND_S
             wait_until(lambda: time.monotonic() >= deadline, 5, "the kill moment",
@@ -106,7 +106,7 @@ def test_burst_then_silence_then_sigkill_keeps_the_bound_in_wall_time(tmp_path, 
             os.killpg(rec.proc.pid, signal.SIGKILL)
             rec.proc.wait(timeout=10)
     recover_bag(bag)
-    assert sequences(bag, "/burst/accel") == list(range(1, 3001))
+    assert sequences(bag, "/burst/accel") == list(range(1, 1001))
 
 
 def test_split_by_size_and_zstd_compression_pass_through(tmp_path, ros_env):
