@@ -6,8 +6,8 @@ Topics are chosen by list, `all_topics`, `regex` and `exclude_regex` (see
 a rosbag2-style overrides YAML.
 
 Taking. Each ready subscription is drained by the recorder itself (`DrainingExecutor`), up to
-DRAIN_MAX messages per turn, through rcl's C API (`rcl_take`), which gives the publisher's GID
-beside its publication sequence number. Loss is a gap in one publisher's sequence
+DRAIN_MAX messages per turn, through rcl's C API (`rcl_take_serialized_message`, see
+`nodes/rcl_take.py`), which gives the publisher's GID beside its publication sequence number. Loss is a gap in one publisher's sequence
 (`tbm_rig_ros.record_accounting`); the number goes into the MCAP record's `sequence` field
 (mod 2**32). Received / written / lost / publishers per topic go to `/diagnostics` every
 `diagnostics_period_sec` (wall clock), into the closing summary and, at close, into the bag's

@@ -29,6 +29,7 @@ pytestmark = pytest.mark.system
 DEVICE_TOPIC = "/rig/sensors/dh5980_x/accel"
 SIMULATED_TOPIC = "/rig/sensors/dh5980_y/accel"
 SIM_TOPICS = ("/rig/plc/state", "/rig/bearing/state", "/rig/bearing/vibration", SIMULATED_TOPIC)
+PROBE_TOPIC = "/rig/sensors/thermo_body/temperature"  # the PLC faults a start without a probe
 SENSOR_ID = "DH5980-X-HIL"
 RATE_HZ = 20000.0
 BLOCK_SAMPLES = 1000                      # 50 ms per block, like the simulated sensor
@@ -190,8 +191,9 @@ def run_with_stand_in(tmp_path: Path, env: dict[str, str], probe, spin) -> tuple
         assert ("dh5980_x left out; a device must publish tbm_rig_msgs/msg/AccelBlock on "
                 f"{DEVICE_TOPIC}; graph paced to the wall clock") in headline
         device.wait_for_line(r"^matched: publishing$", timeout_s=30)
-        wait_until(lambda: all(report.count(t) > 0 for t in (DEVICE_TOPIC, *SIM_TOPICS)), 30,
-                   "the recorder to receive the device's and the simulator's topics", spin)
+        wait_until(lambda: all(report.count(t) > 0 for t in (DEVICE_TOPIC, PROBE_TOPIC, *SIM_TOPICS)),
+                   30, "the recorder to receive the device's, the probe's and the simulator's topics",
+                   spin)
         start_plc(probe, spin)
         blocks_at_start = report.count(SIMULATED_TOPIC)
         wait_until(lambda: report.count(SIMULATED_TOPIC) >= blocks_at_start + RUN_BLOCKS, 30,

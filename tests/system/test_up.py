@@ -37,6 +37,7 @@ def test_up_without_a_node_runs_records_and_stops_on_sigint(tmp_path, ros_env, r
         up.proc.send_signal(signal.SIGINT)
         assert up.proc.wait(timeout=30) == 0
         closed = up.wait_for_line(r"\[recorder\] bag closed: ", timeout_s=5)
+    assert "Traceback" not in up.output() and "KeyboardInterrupt" not in up.output()
     bag = tmp_path / closed.split("bag closed: ")[1].strip()
     with BagReader(bag) as reader:
         assert "/rig/sensors/dh5980_y/accel" not in reader.topics
