@@ -6,11 +6,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from waiting import isolated_ros_env, rig_s
+from graph_runs import cutting
+from waiting import rig_s
 
 from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH, prepare_graph  # noqa: E402
-from tbm_rig_ros.launch import Launcher, load_graph  # noqa: E402
+from tbm_rig_ros.launch import load_graph  # noqa: E402
 from tbm_rig_ros.model import Profile  # noqa: E402
 from tbm_rig_ros.plc import Mode, parse_program  # noqa: E402
 
@@ -30,25 +31,15 @@ ESTOP_RAMP_N_PER_S = 8000.0  # the PLC's default estop_thrust_ramp_n_per_s
 
 @pytest.fixture(scope="module")
 def estop_bag(tmp_path_factory):
-    from tbm_rig_ros.conductor import Conductor
     out = tmp_path_factory.mktemp("estop")
     graph = prepare_graph(load_graph(DEFAULT_GRAPH), out / "bag", PROGRAM, Profile.PHYSICAL)
-    recorded = [t for t in graph.node("recorder").parameters["topics"] if t]
-    with isolated_ros_env(), (out / "graph.log").open("w") as log, Launcher(graph, sink=log) as launcher:
-        launcher.start()
-        with Conductor() as conductor:
-            conductor.wait_until_wired(recorded, timeout_s=60.0)
-            conductor.run_program(PROGRAM)
-            conductor.start_simulator()
-            conductor.wait_for(lambda: conductor.plc is not None and conductor.plc.thrust_n == 5000.0
-                               and rig_s(conductor.plc) > 9.0, 60.0, "the cut at 5000 N")
-            pressed_at_s = rig_s(conductor.plc)
-            conductor.estop()
-            conductor.wait_for(lambda: conductor.plc.mode == Mode.ESTOP and conductor.plc.speed_rpm == 0.0
-                               and rig_s(conductor.plc) > pressed_at_s + 3.0, 60.0, "the e-stop ramp")
-            conductor.stop_simulator()
-            conductor.wait_until_drained(timeout_s=60.0)
-        assert launcher.shutdown() == 0, (out / "graph.log").read_text()[-3000:]
+    with cutting(graph, out, PROGRAM, 5000.0, 9.0) as run:
+        plc = run.conductor
+        pressed_at_s = rig_s(plc.plc)
+        plc.estop()
+        plc.wait_for(lambda: plc.plc.mode == Mode.ESTOP and plc.plc.speed_rpm == 0.0
+                     and rig_s(plc.plc) > pressed_at_s + 3.0, 60.0, "the e-stop ramp")
+    assert run.exit_code == 0, (out / "graph.log").read_text()[-3000:]
     return load_run(out / "bag"), pressed_at_s
 
 

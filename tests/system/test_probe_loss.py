@@ -13,12 +13,13 @@ import signal
 
 import numpy as np
 import pytest
-from waiting import isolated_ros_env, rig_s
+from graph_runs import cutting
+from waiting import rig_s
 
 from tbm_rig_ros.bag import BagReader  # noqa: E402
 from tbm_rig_ros.bag.typestore import typestore_from_bag  # noqa: E402
 from tbm_rig_ros.experiment import DEFAULT_GRAPH, prepare_graph  # noqa: E402
-from tbm_rig_ros.launch import Launcher, load_graph  # noqa: E402
+from tbm_rig_ros.launch import load_graph  # noqa: E402
 from tbm_rig_ros.model import Profile  # noqa: E402
 from tbm_rig_ros.plc import Mode, parse_program  # noqa: E402
 
@@ -56,26 +57,15 @@ def probe_loss_graph(out):
 
 @pytest.fixture(scope="module")
 def probe_loss_bag(tmp_path_factory):
-    from tbm_rig_ros.conductor import Conductor
     out = tmp_path_factory.mktemp("probe_loss")
-    graph = probe_loss_graph(out)
-    recorded = [t for t in graph.node("recorder").parameters["topics"] if t]
-    with isolated_ros_env(), (out / "graph.log").open("w") as log, Launcher(graph, sink=log) as launcher:
-        launcher.start()
-        with Conductor() as conductor:
-            conductor.wait_until_wired(recorded, timeout_s=60.0)
-            conductor.run_program(PROGRAM)
-            conductor.start_simulator()
-            conductor.wait_for(lambda: conductor.plc is not None and conductor.plc.thrust_n == 5000.0
-                               and rig_s(conductor.plc) > 4.0, 60.0, "the cut at 5000 N")
-            killed_at_s = rig_s(conductor.plc)
-            os.killpg(launcher.pid("thermo_body"), signal.SIGKILL)
-            conductor.wait_for(lambda: conductor.plc.mode == Mode.FAULT and conductor.plc.speed_rpm == 0.0,
-                               30.0, "the FAULT and the ramp to zero")
-            conductor.stop_simulator()
-            conductor.wait_until_drained(timeout_s=60.0)
-        assert launcher.poll()["thermo_body"] == -signal.SIGKILL
-        assert launcher.shutdown() == 0, (out / "graph.log").read_text()[-3000:]
+    with cutting(probe_loss_graph(out), out, PROGRAM, 5000.0, 4.0) as run:
+        plc = run.conductor
+        killed_at_s = rig_s(plc.plc)
+        os.killpg(run.launcher.pid("thermo_body"), signal.SIGKILL)
+        plc.wait_for(lambda: plc.plc.mode == Mode.FAULT and plc.plc.speed_rpm == 0.0,
+                     30.0, "the FAULT and the ramp to zero")
+        assert run.launcher.poll()["thermo_body"] == -signal.SIGKILL
+    assert run.exit_code == 0, (out / "graph.log").read_text()[-3000:]
     return read_bag(out / "bag"), killed_at_s
 
 
