@@ -7,6 +7,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from tbm_rig_ros.cli_common import one_line
+
 
 def main(argv: list[str] | None = None) -> int:
     parser = _parser()
@@ -172,7 +174,7 @@ def _paper_report(bags: list[Path], out: Path) -> int:
     try:
         report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True))
     except AnalysisError as exc:
-        print(f"tbm-rig analyse: {' '.join(str(exc).split())}", file=sys.stderr)  # one line
+        print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
         return 1
     with_paper = [r for r in report.rows if r.paper is not None]
     print(f"[analyse] {len(with_paper)} of {len(report.rows)} comparison rows carry a published number "
@@ -189,7 +191,7 @@ def _analyse(bag: Path, out: Path | None) -> int:
     try:
         analysis = analyse_bag(bag)
     except AnalysisError as exc:
-        print(f"tbm-rig analyse: {' '.join(str(exc).split())}", file=sys.stderr)  # one line
+        print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
         return 1
     print(analysis.as_text())
     if out is not None:

@@ -10,6 +10,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from tbm_rig_ros.cli_common import one_line
+
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``bag`` with its ``info`` and ``recover`` subcommands to ``subparsers``."""
@@ -54,8 +56,7 @@ def _cmd_recover(args: argparse.Namespace) -> int:
 
 
 def _fail(verb: str, exc: Exception) -> int:
-    message = " ".join(str(exc).split())  # one line, whatever the error text holds
-    print(f"tbm-rig bag {verb}: error: {message}", file=sys.stderr)
+    print(f"tbm-rig bag {verb}: error: {one_line(exc)}", file=sys.stderr)
     return 1
 
 

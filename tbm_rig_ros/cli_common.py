@@ -17,6 +17,11 @@ def add_subcommand(subparsers, name: str, help_text: str, doc: str | None,
     return parser
 
 
+def one_line(exc: BaseException) -> str:
+    """An error's text on one line (messages may wrap or quote multi-line details)."""
+    return " ".join(str(exc).split())
+
+
 def standalone_parser(prog: str, doc: str | None, add_arguments: AddArguments) -> argparse.ArgumentParser:
     """The same parser for `python -m tbm_rig_ros.cli_NAME` and the module's `main(argv)`."""
     parser = argparse.ArgumentParser(prog=prog, description=doc,

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from tbm_rig_ros import play
 from tbm_rig_ros.bag import BagError, BagReader
-from tbm_rig_ros.cli_common import add_subcommand, standalone_parser
+from tbm_rig_ros.cli_common import add_subcommand, one_line, standalone_parser
 
 __all__ = ["main", "node_args", "register", "run"]
 
@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
         with BagReader(args.bag) as bag:
             play.check_bag(bag, play.select_topics(bag.topics, args.topics))
     except (play.PlayError, BagError) as exc:
-        print(f"{_PROG}: {' '.join(str(exc).split())}", file=sys.stderr)  # one line
+        print(f"{_PROG}: {one_line(exc)}", file=sys.stderr)
         return 2
     from tbm_rig_ros.nodes import player
     return player.main(node_args(args))

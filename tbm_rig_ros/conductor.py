@@ -14,6 +14,7 @@ from tbm_rig_msgs.msg import PlcState
 from tbm_rig_msgs.srv import RunProgram
 
 from tbm_rig_ros.nodes import topics
+from tbm_rig_ros.nodes.runtime import stamp_to_ns
 from tbm_rig_ros.plc import Mode, Program
 
 
@@ -122,7 +123,7 @@ class Conductor:
                 return False
             if plc is not seen[0]:
                 seen[0] = plc
-                progress(_rig_s(plc), plc)
+                progress(stamp_to_ns(plc.header.stamp) * 1e-9, plc)
             return plc.mode in (Mode.FAULT, Mode.ESTOP) or (
                 plc.programs_completed >= 1 and plc.mode == Mode.IDLE)
         self.wait_for(done, timeout_s, f"program '{program.name}' to complete")
@@ -133,7 +134,8 @@ class Conductor:
         """Let the PLC ramp the cutter down (so that the bag records it), then fail naming why."""
         self.wait_for(lambda: self.plc.thrust_n == 0.0 and self.plc.speed_rpm == 0.0, 60.0,
                       "the PLC to ramp thrust and speed to 0")
-        raise ConductorError(f"program '{program.name}' abandoned at rig time {_rig_s(cause):.2f} s: "
+        rig_s = stamp_to_ns(cause.header.stamp) * 1e-9
+        raise ConductorError(f"program '{program.name}' abandoned at rig time {rig_s:.2f} s: "
                              f"PLC {Mode(cause.mode).name}: {cause.status}")
 
     def wait_until_drained(self, timeout_s: float) -> None:
@@ -144,7 +146,3 @@ class Conductor:
             fresh = self.recorder_reports[seen:]
             return len(fresh) >= 2 and fresh[-1] == fresh[-2]
         self.wait_for(drained, timeout_s, "the recorder to drain")
-
-
-def _rig_s(plc: PlcState) -> float:
-    return plc.header.stamp.sec + plc.header.stamp.nanosec * 1e-9

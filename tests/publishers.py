@@ -5,10 +5,22 @@ from __future__ import annotations
 
 from waiting import ChildProcess
 
+# The recorder's default flush period (tbm-rig record --flush-period) and the crash bound.
+FLUSH_PERIOD_S = 0.25
+# The recorder's timer looks every FLUSH_PERIOD_S / 5 (recorder.FLUSH_TICKS) and flushes once the
+# period has passed, so data is at most 1.2 periods old on disk, plus the flush's lateness on a
+# busy machine: SLACK_S. Measured (2026-12-17, this 2-core machine with a second test run
+# loading it): the recorder's recorder.max_unflushed_age_ms at 200 msg/s, 5 runs of 8 s, was
+# 251.2–253.6 ms, i.e. at most 3.6 ms late; 21 SIGKILLs of test_recorder_cli's SIGKILL test
+# lost 14–202 ms of data (median 52 ms).
+# SLACK_S is ≈ 28 times the lateness measured, for CI machines busier than this one.
+SLACK_S = 0.1
+FLUSH_BOUND_S = 1.2 * FLUSH_PERIOD_S + SLACK_S
+
 # Every 1/rate_hz s of wall time (a timer) or, with burst > 1, `burst` messages every 10 ms;
 # with limit > 0, silence after `limit` messages.
 SCRIPT = """
-import sys, array, time, rclpy
+import sys, array, rclpy
 from rclpy.executors import ExternalShutdownException
 from tbm_rig_msgs.msg import AccelBlock
 from tbm_rig_ros.nodes import topics

@@ -48,10 +48,8 @@ from mcap.records import (
 )
 
 from ._mcapfile import MAGIC
+from ._records import MESSAGE_FIXED, MESSAGE_HEAD
 
-_MESSAGE_HEAD = struct.Struct("<BQHIQQ")   # opcode, length, channel, sequence, log, publish
-_MESSAGE_FIELDS = 2 + 4 + 8 + 8
-_MESSAGE_HEAD_BYTES = _MESSAGE_HEAD.size  # 31
 _CHUNK_HEAD = struct.Struct("<BQQQQI")     # opcode, length, start, end, uncompressed size, crc
 _FOOTER_PREFIX = struct.Struct("<BQQQ")
 
@@ -86,7 +84,7 @@ class _Chunk:
         return self.size == 0
 
     def add(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
-        head = _MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence,
+        head = MESSAGE_HEAD.pack(Opcode.MESSAGE, MESSAGE_FIXED + len(data), channel_id, sequence,
                                   log_time, publish_time)
         if self.size:
             self.start, self.end = min(self.start, log_time), max(self.end, log_time)
@@ -155,7 +153,7 @@ class LeanWriter:
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
                     sequence: int = 0) -> None:
-        if not self._chunk.empty and self._chunk.size + _MESSAGE_HEAD_BYTES + len(data) > self._chunk_size:
+        if not self._chunk.empty and self._chunk.size + MESSAGE_HEAD.size + len(data) > self._chunk_size:
             self._end_chunk()  # first: if writing fails, the message is not taken
         stats = self._stats
         if stats.message_count == 0:

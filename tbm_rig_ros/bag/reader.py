@@ -51,13 +51,20 @@ class _Topic(NamedTuple):
     schema_encoding: str
 
 
-def _locate(path: Path) -> tuple[list[Path], BagMetadata | None]:
-    """The .mcap files of a bag path and its metadata.yaml content (None if absent)."""
+def single_mcap_file(path: Path) -> Path | None:
+    """`path` if it names one .mcap file, None if it is a directory; BagError otherwise."""
     if not path.exists():
         raise BagError(f"bag {path} does not exist")
-    if path.is_file():
-        if path.suffix != ".mcap":
-            raise BagError(f"{path} is neither a bag directory nor an .mcap file")
+    if not path.is_file():
+        return None
+    if path.suffix != ".mcap":
+        raise BagError(f"{path} is neither a bag directory nor an .mcap file")
+    return path
+
+
+def _locate(path: Path) -> tuple[list[Path], BagMetadata | None]:
+    """The .mcap files of a bag path and its metadata.yaml content (None if absent)."""
+    if single_mcap_file(path) is not None:
         return [path], None
     meta = read_metadata(path) if (path / METADATA_FILENAME).is_file() else None
     if meta is not None and (meta.storage_identifier != "mcap" or meta.compression_mode):

@@ -52,7 +52,7 @@ from .metadata import (
     read_metadata,
     write_metadata,
 )
-from .reader import RawMessage, _file_info, _file_topics, _merge_topic, _Topic
+from .reader import RawMessage, _file_info, _file_topics, _merge_topic, _Topic, single_mcap_file
 from .typestore import MessageDecoder
 from .writer import LIBRARY
 
@@ -180,11 +180,7 @@ def recover_bag(path: Path | str) -> RecoveryReport:
 
 def _inputs(path: Path) -> tuple[list[Path], BagMetadata | None, list[str]]:
     """The .mcap files to recover, the old metadata (if any) and notes about them."""
-    if not path.exists():
-        raise BagError(f"bag {path} does not exist")
-    if path.is_file():
-        if path.suffix != ".mcap":
-            raise BagError(f"{path} is neither a bag directory nor an .mcap file")
+    if single_mcap_file(path) is not None:
         return [path], None, []
     return _bag_files(path)
 

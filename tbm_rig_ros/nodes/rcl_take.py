@@ -110,25 +110,19 @@ class SerializedTaker:
                                 ctypes.byref(allocator)) != RCL_RET_OK:
             raise MemoryError("rcutils_uint8_array_init failed for the recorder's take buffer")
 
-    def take(self) -> Taken | None:
-        """The next queued message, or None if there is none."""
-        return next(self.take_queued(1), None)
-
-    def take_queued(self, limit: int | None) -> Iterator[Taken]:
-        """The queued messages, up to `limit` (None: all), each as it is taken."""
+    def take_queued(self, limit: int) -> Iterator[Taken]:
+        """The queued messages, up to `limit`, each as it is taken."""
         handle, rcl = self._subscription.handle, self._rcl
         take, message, info = rcl.take, self._message, self._info
         message_ref, info_ref = ctypes.byref(message), ctypes.byref(info)
         gid_address = ctypes.addressof(info.publisher_gid.data)
-        taken = 0
         with handle:
             pointer = handle.pointer
-            while limit is None or taken < limit:
+            for _ in range(limit):
                 ret = take(pointer, message_ref, info_ref, None)
                 if ret != RCL_RET_OK:
                     self._failed(ret)
                     return
-                taken += 1
                 yield Taken(ctypes.string_at(message.buffer, message.buffer_length),
                             ctypes.string_at(gid_address, RMW_GID_STORAGE_SIZE),
                             info.publication_sequence_number, info.source_timestamp)

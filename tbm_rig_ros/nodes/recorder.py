@@ -170,8 +170,8 @@ class RecorderNode(Node):
         self.get_logger().info(f"subscribed {topic} [{type_name}] "
                                f"{qos.reliability.name.lower()}/{qos.durability.name.lower()}")
 
-    def _drain(self, topic: str, taker: SerializedTaker, limit: int | None) -> None:
-        """Take and write up to `limit` queued messages of `topic` (None: all there are)."""
+    def _drain(self, topic: str, taker: SerializedTaker, limit: int) -> None:
+        """Take and write up to `limit` queued messages of `topic`."""
         counts, writer = self.counts[topic], self.writer
         is_clock = topic == topics.CLOCK and self.sim_time
         for data, gid, sequence, source_ns in taker.take_queued(limit):
@@ -234,10 +234,12 @@ class RecorderNode(Node):
         self.diag_pub.publish(array_msg)
 
     def close(self) -> int:
-        """Take what DDS still holds, then close the bag with its counts; 0 if all received
-        was written, else 1."""
+        """Take what DDS still holds (at most a history's depth per topic, so that a publisher
+        faster than the recorder cannot keep the close going), then close the bag with its
+        counts; 0 if all received was written, else 1."""
         for topic, taker in self.takers.items():
-            self._drain(topic, taker, None)
+            depth = self.subscriptions_by_topic[topic].qos_profile.depth
+            self._drain(topic, taker, max(depth, DRAIN_MAX))
             taker.close()
         self.writer.update_custom_data(accounting_custom_data(self.counts))
         self.writer.update_custom_data(

@@ -3,8 +3,9 @@
 Signals. rclpy's own handlers shut the context down and then chain to Python's SIGINT handler,
 which raises KeyboardInterrupt at whatever line runs next: inside a subscription callback, between
 a bag write and its count, or inside a flush. Our nodes therefore install no rclpy handler. A
-SIGINT or SIGTERM only sets a stop flag and wakes the executor through a guard condition; the
-spin loop returns between callbacks, so a callback always runs to its end. Then the node's
+SIGINT or SIGTERM only sets a stop flag, which the spin loop reads between callbacks (at least
+every SPIN_SLICE_S: Python runs a signal handler only once the executor's wait returns), so a
+callback always runs to its end. Then the node's
 `close()` runs (the recorder drains and finalises its bag) and the process exits with
 `close()`'s code. A second signal during close is ignored: close is short and must finish.
 """
@@ -28,23 +29,17 @@ class ClosableNode(Protocol):
 
 
 class StopFlag:
-    """Set by SIGINT/SIGTERM; wakes the executor so the spin loop ends between callbacks."""
+    """Set by SIGINT/SIGTERM; the spin loop ends between callbacks once it is set."""
 
     def __init__(self) -> None:
         self.signal_number: int | None = None
-        self._wake: Callable[[], None] | None = None
 
     def install(self) -> None:
         for number in (signal.SIGINT, signal.SIGTERM):
             signal.signal(number, self._on_signal)
 
-    def wake_with(self, wake: Callable[[], None]) -> None:
-        self._wake = wake
-
     def _on_signal(self, number: int, _frame: object) -> None:
         self.signal_number = number
-        if self._wake is not None:
-            self._wake()
 
     @property
     def set(self) -> bool:
@@ -78,12 +73,9 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
 
 def _spin(node: Node, executor: SingleThreadedExecutor, stop: StopFlag) -> None:
     executor.add_node(node)
-    wake = node.create_guard_condition(lambda: None)
-    stop.wake_with(wake.trigger)
     node.get_logger().info("ready")
     while not stop.set and rclpy.ok():
         executor.spin_once(timeout_sec=SPIN_SLICE_S)
-    stop.wake_with(lambda: None)
 
 
 def _close(node: Node | None) -> int:

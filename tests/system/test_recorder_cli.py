@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from publishers import publisher, record
+from publishers import FLUSH_BOUND_S, FLUSH_PERIOD_S, publisher, record
 from waiting import wait_until
 
 from tbm_rig_ros.bag import BagError, BagReader, read_metadata, recover_bag
@@ -49,16 +49,6 @@ def test_a_topic_appearing_after_start_is_recorded_and_accounted(tmp_path, ros_e
 
 
 RATE_HZ = 200.0
-FLUSH_PERIOD_S = 0.25
-# The recorder's timer looks every FLUSH_PERIOD_S / 5 (recorder.FLUSH_TICKS) and flushes once the
-# period has passed, so data is at most 1.2 periods old on disk, plus the flush's lateness on a
-# busy machine: SLACK_S. Measured (2026-12-17, this 2-core machine with a second test run
-# loading it): the recorder's recorder.max_unflushed_age_ms at 200 msg/s, 5 runs of 8 s, was
-# 251.2–253.6 ms, i.e. at most 3.6 ms late; 21 SIGKILLs of the test below lost 14–202 ms of
-# data (median 52 ms).
-# SLACK_S is ≈ 28 times the lateness measured, for CI machines busier than this one.
-SLACK_S = 0.1
-FLUSH_BOUND_S = 1.2 * FLUSH_PERIOD_S + SLACK_S
 
 
 @pytest.mark.parametrize("kill_delay_s", [0.0, 0.12, 0.24])

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
-from publishers import publisher, record
+from publishers import FLUSH_BOUND_S, publisher, record
 from rosbags.highlevel import AnyReader
 from waiting import wait_until
 
@@ -28,7 +28,6 @@ pytestmark = pytest.mark.system
 TOPIC = "/load/accel"
 BURST = 60  # per 10 ms: 6 000 msg/s
 SEED = 20261217
-FLUSH_BOUND_S = 1.2 * 0.25 + 0.1  # as in test_recorder_cli: 1.2 flush periods + measured slack
 
 
 def mcap_counts(bag: Path) -> tuple[int, int]:
