@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import heapq
 import io
-import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,6 +27,7 @@ from typing import BinaryIO
 from mcap.opcode import Opcode
 from mcap.records import Channel, ChunkIndex, Message, Metadata, MetadataIndex, Schema, Statistics
 
+from ._crc import crc32
 from ._index import SOURCE_SUMMARY, SOURCE_SUMMARY_NO_CRC, Entry, Index
 from ._records import (
     FOOTER_RECORD_SIZE,
@@ -94,7 +94,7 @@ def read_summary(stream: BinaryIO, size: int) -> Summary | None:
         raise Malformed(f"Footer puts the summary offsets at byte {end}, outside the summary")
     data = _read_at(stream, footer.summary_start, footer_offset - footer.summary_start)
     if footer.summary_crc:
-        crc = zlib.crc32(_read_at(stream, footer_offset, _FOOTER_CRC_PREFIX), zlib.crc32(data))
+        crc = crc32(_read_at(stream, footer_offset, _FOOTER_CRC_PREFIX), crc32(data))
         if crc != footer.summary_crc:
             raise Malformed(f"summary section fails its CRC (stored {footer.summary_crc:#010x}, "
                             f"computed {crc:#010x})")

@@ -3,7 +3,7 @@
 mcap's Writer copies every payload into a BytesIO chunk buffer, then the chunk into a record
 buffer, then into the file (≈ 70 µs per 40 kB message on this machine). Here a chunk is a list
 of byte strings: each message adds a 27-byte record head and a reference to its payload, the CRC
-is updated incrementally, and the chunk goes to the file with one `writelines`. Every other
+is updated incrementally, and the chunk's new records go to the file with one write. Every other
 record (header, schema, channel, message index, metadata, statistics, chunk index, summary
 offsets, footer) is written with mcap's own record classes.
 
@@ -27,7 +27,6 @@ so there a flush ends it (chunks are then as large as one flush period's data).
 from __future__ import annotations
 
 import struct
-import zlib
 from collections import defaultdict
 from typing import BinaryIO
 
@@ -39,7 +38,6 @@ from mcap.records import (
     DataEnd,
     Footer,
     Header,
-    MessageIndex,
     Metadata,
     MetadataIndex,
     Schema,
@@ -47,6 +45,7 @@ from mcap.records import (
     SummaryOffset,
 )
 
+from ._crc import crc32
 from ._mcapfile import MAGIC
 from ._records import MESSAGE_FIXED, MESSAGE_HEAD
 from .errors import BagError
@@ -65,6 +64,14 @@ def _compressor(compression: str):
     if compression:
         raise BagError(f"compression={compression!r}: allowed '', 'zstd', 'lz4'")
     return None
+
+
+def message_index_record(channel_id: int, records: list[tuple[int, int]]) -> bytes:
+    """A MessageIndex record, as mcap's MessageIndex.write makes it, packed in one call (mcap's
+    writes each number separately: 5.6 µs per message of a 100-sample chunk)."""
+    body = 2 + 4 + 16 * len(records)
+    flat = [number for entry in records for number in entry]
+    return struct.pack(f"<BQHI{len(flat)}Q", Opcode.MESSAGE_INDEX, body, channel_id, 16 * len(records), *flat)
 
 
 class _Chunk:
@@ -94,7 +101,7 @@ class _Chunk:
         self.indexes.setdefault(channel_id, []).append((log_time, self.size))
         self.pieces += (head, data)
         self.size += len(head) + len(data)
-        self.crc = zlib.crc32(data, zlib.crc32(head, self.crc))
+        self.crc = crc32(data, crc32(head, self.crc))
 
 
 class LeanWriter:
@@ -192,7 +199,7 @@ class LeanWriter:
             head = self._chunk_head(chunk, records_size)
             records_start = chunk.disk_offset + len(head)
             stream.seek(records_start + chunk.disk_size)  # new records after those on disk ...
-            stream.writelines(chunk.pieces)
+            stream.write(b"".join(chunk.pieces))  # one copy: 2x faster than writelines at 40 kB
             stream.seek(chunk.disk_offset)                 # ... then the head that covers them
             stream.write(head)
             stream.seek(records_start + records_size)
@@ -207,12 +214,12 @@ class LeanWriter:
 
     def _write_message_indexes(self, chunk: _Chunk, records_size: int) -> ChunkIndex:
         index_start = self._stream.tell()
-        builder = RecordBuilder()
-        offsets = {}
+        pieces, offsets, size = [], {}, 0
         for channel_id, records in chunk.indexes.items():
-            offsets[channel_id] = index_start + builder.count
-            MessageIndex(channel_id=channel_id, records=records).write(builder)
-        self._stream.write(builder.end())
+            offsets[channel_id] = index_start + size
+            pieces.append(message_index_record(channel_id, records))
+            size += len(pieces[-1])
+        self._stream.write(b"".join(pieces))
         assert chunk.disk_offset is not None
         return ChunkIndex(
             message_start_time=chunk.start, message_end_time=chunk.end,
@@ -259,8 +266,8 @@ class LeanWriter:
         for offset in offsets:
             offset.write(builder)
         summary = builder.end()
-        crc = zlib.crc32(_FOOTER_PREFIX.pack(Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start),
-                         zlib.crc32(summary))
+        crc = crc32(_FOOTER_PREFIX.pack(Opcode.FOOTER, 8 + 8 + 4, summary_start, summary_offset_start),
+                         crc32(summary))
         self._stream.write(summary)
         self._write_record(Footer(summary_start=summary_start, summary_offset_start=summary_offset_start,
                                   summary_crc=crc))

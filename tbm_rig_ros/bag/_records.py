@@ -11,7 +11,6 @@ and never yield a record that only looks right. Records come out as mcap's recor
 from __future__ import annotations
 
 import struct
-import zlib
 from dataclasses import dataclass
 
 from mcap.opcode import Opcode
@@ -24,6 +23,8 @@ from mcap.records import (
     Schema,
     Statistics,
 )
+
+from ._crc import crc32
 
 RECORD_HEAD = struct.Struct("<BQ")          # opcode, body length
 MESSAGE_HEAD = struct.Struct("<BQHIQQ")     # opcode, length, channel, sequence, log, publish
@@ -277,9 +278,9 @@ def chunk_data(head: ChunkHead, records: bytes, *, exact_size: bool = True) -> b
     if len(data) != head.uncompressed_size and (exact_size or head.compression):
         raise Malformed(f"chunk holds {len(data)} bytes of records, its head says "
                         f"{head.uncompressed_size}")
-    if head.crc and zlib.crc32(data) != head.crc:
+    if head.crc and crc32(data) != head.crc:
         raise Malformed(f"chunk fails its CRC (stored {head.crc:#010x}, computed "
-                        f"{zlib.crc32(data):#010x})")
+                        f"{crc32(data):#010x})")
     return data
 
 
