@@ -1,14 +1,19 @@
-"""Recorder throughput vs a bare raw subscriber, and BagWriter overhead vs plain mcap.Writer.
+"""Recorder throughput against a subscriber that drains its queue the same way but writes nothing.
 
-    .venv/bin/python benchmarks/recorder.py        (≈ 1.5 min; writes benchmarks/results/recorder.json)
+    .venv/bin/python benchmarks/recorder.py        (≈ 2 min; writes benchmarks/results/recorder.json)
 
 For AccelBlocks of 100, 1 000 and 10 000 float32 samples, a publisher process pushes as fast as it
-can for PUBLISH_S seconds (reliable, depth 1000) to (a) a bare raw-subscription process
-(SingleThreadedExecutor, counts only: the issue's baseline), (a') the same subscriber draining its
-queue in each callback as the recorder does (the fastest take loop, to show the write cost alone)
-and (b) `tbm-rig record` on the same topic. Rates are
-messages received ÷ (last − first receive time); medians of REPEATS runs. Write overhead: the
-same CDR bytes through BagWriter.write vs mcap.Writer.add_message, in this process.
+can for PUBLISH_S seconds (reliable, depth 1000) to (a) a raw-subscription process whose callback
+takes every queued message, as the recorder does, and writes nothing (the baseline: the fastest
+take loop rclpy offers, so the ratio shows what recording costs) and (b) `tbm-rig record` on the
+same topic. Rates are messages received ÷ (last − first receive time); medians of REPEATS runs,
+the two interleaved so that machine noise hits both alike. Beside each rate: received of
+published per run (a flat-out reliable publisher with a 1000-deep history overwrites what a slower
+reader has not taken yet, so both lose at saturation). Write cost: the same CDR bytes through
+BagWriter.write and mcap.Writer.add_message, in this process.
+
+A one-message-per-callback subscriber (rclpy's plain executor path) is no longer measured: it is
+a handicapped baseline (1 700–4 700 msg/s, 3–8× below the draining one).
 """
 
 from __future__ import annotations
@@ -67,11 +72,10 @@ holder = []
 
 def on_message(data, info):
     stamps.append(time.monotonic())
-    if sys.argv[2] == "drain":   # take what else is queued, as the recorder does, but write nothing
-        sub = holder[0]
-        with sub.handle:
-            while len(stamps) and sub.handle.take_message(sub.msg_type, True) is not None:
-                stamps.append(time.monotonic())
+    sub = holder[0]   # take what else is queued, as the recorder does, but write nothing
+    with sub.handle:
+        while sub.handle.take_message(sub.msg_type, True) is not None:
+            stamps.append(time.monotonic())
 
 holder.append(node.create_subscription(AccelBlock, sys.argv[1], on_message, DATA_QOS, raw=True))
 print("ready", flush=True)
@@ -98,11 +102,10 @@ def _published(pub: subprocess.Popen) -> int:
     return int(out.split()[1])
 
 
-def bare_subscriber_rate(n: int, domain: int, mode: str = "executor") -> tuple[float, int, int]:
-    """mode "executor": one message per executor callback (a plain rclpy raw subscriber);
-    "drain": the callback also takes every queued message, like the recorder, writing nothing."""
+def draining_subscriber_rate(n: int, domain: int) -> tuple[float, int, int]:
+    """(rate, received, published) of the draining subscriber, which writes nothing."""
     env = _env(domain)
-    sub = subprocess.Popen([sys.executable, "-c", SUBSCRIBER, TOPIC, mode], env=env,
+    sub = subprocess.Popen([sys.executable, "-c", SUBSCRIBER, TOPIC, "drain"], env=env,
                            stdout=subprocess.PIPE, text=True)
     assert sub.stdout.readline().strip() == "ready"
     published = _published(_publish(n, env))
@@ -198,6 +201,25 @@ def rated_load() -> int:
     return 0 if lost == 0 else 1
 
 
+def _row(n: int, drain: list, rec: list) -> dict:
+    """One block size's figures: medians, the ratio, and received of published per run."""
+    drain_rate = statistics.median(r[0] for r in drain)
+    rec_rate = statistics.median(r[0] for r in rec)
+    return {"draining_subscriber_msg_per_s": round(drain_rate),
+            "draining_received_of_published": [f"{r[1]}/{r[2]}" for r in drain],
+            "recorder_msg_per_s": round(rec_rate),
+            "recorded_of_published": [f"{r[1]}/{r[2]}" for r in rec],
+            "recorder_over_draining": round(rec_rate / drain_rate, 3),
+            "recorder_mb_per_s": round(rec_rate * 4 * n / 1e6, 1),
+            "draining_lost_percent_median": _lost_percent(drain),
+            "recorder_lost_percent_median": _lost_percent(rec),
+            "write": {k: round(v, 3) for k, v in write_overhead(n).items()}}
+
+
+def _lost_percent(runs: list) -> float:
+    return round(statistics.median(100 * (1 - r[1] / r[2]) for r in runs), 1)
+
+
 def main() -> int:
     if "--rated-load" in sys.argv[1:]:
         return rated_load()
@@ -206,28 +228,16 @@ def main() -> int:
                "sizes": {}}
     with tempfile.TemporaryDirectory() as tmp:
         for n in SIZES:
-            bare, drain, rec = [], [], []
-            for _ in range(REPEATS):   # interleaved, so that machine noise hits all three alike
-                bare.append(bare_subscriber_rate(n, benchmark_domain_id()))
-                drain.append(bare_subscriber_rate(n, benchmark_domain_id(), "drain"))
+            drain, rec = [], []
+            for _ in range(REPEATS):   # interleaved, so that machine noise hits both alike
+                drain.append(draining_subscriber_rate(n, benchmark_domain_id()))
                 rec.append(recorder_rate(n, benchmark_domain_id(), Path(tmp)))
-            bare_rate = statistics.median(r[0] for r in bare)
-            drain_rate = statistics.median(r[0] for r in drain)
-            rec_rate = statistics.median(r[0] for r in rec)
-            row = {"bare_subscriber_msg_per_s": round(bare_rate), "recorder_msg_per_s": round(rec_rate),
-                   "ratio": round(rec_rate / bare_rate, 3),
-                   "draining_subscriber_msg_per_s": round(drain_rate),
-                   "ratio_to_draining_subscriber": round(rec_rate / drain_rate, 3),
-                   "recorder_mb_per_s": round(rec_rate * 4 * n / 1e6, 1),
-                   "bare_received_of_published": [f"{r[1]}/{r[2]}" for r in bare],
-                   "recorded_of_published": [f"{r[1]}/{r[2]}" for r in rec],
-                   "write": {k: round(v, 3) for k, v in write_overhead(n).items()}}
-            results["sizes"][str(n)] = row
-            print(f"{n:6d} samples: bare {bare_rate:8.0f} msg/s  recorder {rec_rate:8.0f} msg/s  "
-                  f"ratio {rec_rate / bare_rate:5.2f}  (draining bare {drain_rate:8.0f} msg/s, ratio "
-                  f"{rec_rate / drain_rate:5.2f})  write {row['write']['bag_writer_us_per_msg']:.1f} "
-                  f"vs {row['write']['plain_mcap_us_per_msg']:.1f} µs/msg "
-                  f"(×{row['write']['overhead_ratio']:.2f})", flush=True)
+            row = results["sizes"][str(n)] = _row(n, drain, rec)
+            print(f"{n:6d} samples: draining subscriber {row['draining_subscriber_msg_per_s']:7d} msg/s "
+                  f"({row['draining_lost_percent_median']} % lost), recorder {row['recorder_msg_per_s']:7d} "
+                  f"msg/s ({row['recorder_lost_percent_median']} % lost): ratio "
+                  f"{row['recorder_over_draining']:.2f}; write {row['write']['bag_writer_us_per_msg']:.1f} "
+                  f"vs mcap.Writer {row['write']['plain_mcap_us_per_msg']:.1f} µs/msg", flush=True)
     results["wall_s"] = round(time.monotonic() - start, 1)
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(results, indent=2) + "\n")
