@@ -4,6 +4,7 @@ record one bag per run, then analyse."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from pathlib import Path
@@ -36,16 +37,18 @@ def register(sub) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     from tbm_rig_ros.experiment.errors import ExperimentError
-    from tbm_rig_ros.experiment.run import run_experiment
+    from tbm_rig_ros.experiment.run import DEFAULT_PROGRAM, run_experiment
     from tbm_rig_ros.launch.errors import LaunchError
     from tbm_rig_ros.model import Profile
-    from tbm_rig_ros.plc import PlcInputError
+    from tbm_rig_ros.plc import PlcInputError, load_program
     if args.suite == "paper":
         return _paper(args)
     args.out = args.out or Path("runs/default")
     try:
-        result = run_experiment(args.out, args.program, args.graph, timeout_s=args.timeout_s,
-                                profile=Profile(args.profile), lead_ticks=_lead_ticks(args))
+        program = load_program(args.program or DEFAULT_PROGRAM)
+        with _live_bar(program) as progress:
+            result = run_experiment(args.out, program, args.graph, timeout_s=args.timeout_s,
+                                    profile=Profile(args.profile), progress=progress, lead_ticks=_lead_ticks(args))
     except (ExperimentError, LaunchError, PlcInputError, OSError) as exc:
         print(f"tbm-rig experiment: FAILED: {exc}", file=sys.stderr)
         if (args.out / "bag" / "metadata.yaml").exists():
@@ -55,6 +58,18 @@ def run(args) -> int:
           f"for {result.program.duration_s:g} s of rig time")
     print(f"[experiment] bag: {result.bag_path}")
     return single_bag(result.bag_path, args.out)
+
+
+@contextlib.contextmanager
+def _live_bar(program):
+    """On a terminal, a live bar for the run (its progress callback); else None: the run then
+    prints a plain line every tenth of the programme."""
+    from tbm_rig_ros.experiment.progress import LiveBar, is_terminal
+    if not is_terminal(sys.stdout):
+        yield None
+        return
+    with LiveBar(sys.stdout) as bar:
+        yield bar.run(f"experiment {program.name}", program)
 
 
 def _paper(args) -> int:

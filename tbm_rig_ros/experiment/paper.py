@@ -3,13 +3,14 @@ per run, then the comparison report.
 
 Runs, in this order: the temperature test (15.5 h of rig time, probe only), the vibration test
 (25/30/35 µm at 5000 N, 20 rpm) and the speed sweep (10–40 rpm). Each run is its own graph, in
-sim time, flat out; node output goes to `DIR/<run>/graph.log` and a progress line to the
-console every few seconds of wall time. `scale` < 1 shortens the holds and cooling periods
+sim time, flat out; node output goes to `DIR/<run>/graph.log`; a terminal shows a live bar per
+run, other output a progress line every few seconds of wall time. `scale` < 1 shortens the holds and cooling periods
 (`plc.program.scale_program`) for quicker looks; `runs` selects a subset.
 """
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
 from dataclasses import dataclass
@@ -18,6 +19,7 @@ from pathlib import Path
 from typing import TextIO
 
 from tbm_rig_ros.experiment.errors import ExperimentError
+from tbm_rig_ros.experiment.progress import LiveBar, hms, is_terminal, point_text, step_text
 from tbm_rig_ros.experiment.run import PLC_LEAD_TICKS, run_experiment
 from tbm_rig_ros.launch.errors import LaunchError
 from tbm_rig_ros.model.profiles import Profile
@@ -49,27 +51,38 @@ def paper_programs(runs: tuple[str, ...] = RUNS, scale: float = 1.0) -> dict[str
 def run_paper(out_dir: Path, runs: tuple[str, ...] = RUNS, scale: float = 1.0,
               profile: Profile = Profile.PHYSICAL, out: TextIO = sys.stdout,
               timeout_s: float = 1800.0, lead_ticks: int = PLC_LEAD_TICKS) -> list[RunResult]:
-    """Run the selected programmes one after the other; return where their bags are."""
+    """Run the selected programmes one after the other; return where their bags are. On a
+    terminal `out` shows a live bar per run (`progress.LiveBar`), else a line every few seconds."""
     programs = paper_programs(runs, scale)
     total_rig_s = sum(p.duration_s for p in programs.values())
-    results, started = [], time.monotonic()
     print(f"[paper] {len(programs)} run(s), {total_rig_s / 3600:.2f} h of rig time: "
           + ", ".join(f"{r} ({p.duration_s / 3600:.2f} h)" for r, p in programs.items()), file=out, flush=True)
-    for index, (name, program) in enumerate(programs.items()):
-        run_dir = Path(out_dir) / name
-        run_dir.mkdir(parents=True, exist_ok=True)
-        progress = _progress_printer(f"run {index + 1}/{len(programs)} {name}", program, started, out)
-        log_path = run_dir / "graph.log"
-        try:
-            with log_path.open("w", encoding="utf-8") as log:
-                result = run_experiment(run_dir, program, sink=log, timeout_s=timeout_s, profile=profile,
-                                        progress=progress, step_s=STEP_S, lead_ticks=lead_ticks)
-        except (ExperimentError, LaunchError) as exc:   # the conductor's too: a ConductorError
-            raise ExperimentError(f"run '{name}': {exc} (node output: {log_path})") from None
-        results.append(RunResult(name, program, result.bag_path, result.wall_s))
-        print(f"[paper] {name}: {program.duration_s / 3600:.2f} h of rig time in {result.wall_s:.1f} s wall "
-              f"(×{program.duration_s / result.wall_s:.0f}); bag {result.bag_path}", file=out, flush=True)
+    bar = LiveBar(out) if is_terminal(out) else contextlib.nullcontext()
+    results, started = [], time.monotonic()
+    with bar:
+        for index, (name, program) in enumerate(programs.items()):
+            label = f"run {index + 1}/{len(programs)} {name}"
+            progress = bar.run(label, program) if isinstance(bar, LiveBar) \
+                else _progress_printer(label, program, started, out)
+            result = _run_one(Path(out_dir) / name, name, program, progress, timeout_s, profile, lead_ticks)
+            results.append(result)
+            print(f"[paper] {name}: {program.duration_s / 3600:.2f} h of rig time in {result.wall_s:.1f} s wall "
+                  f"(×{program.duration_s / result.wall_s:.0f}); bag {result.bag_path}", file=out, flush=True)
     return results
+
+
+def _run_one(run_dir: Path, name: str, program: Program, progress, timeout_s: float, profile: Profile,
+             lead_ticks: int) -> RunResult:
+    """One programme in a graph of its own, node output to `run_dir/graph.log`."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    log_path = run_dir / "graph.log"
+    try:
+        with log_path.open("w", encoding="utf-8") as log:
+            result = run_experiment(run_dir, program, sink=log, timeout_s=timeout_s, profile=profile,
+                                    progress=progress, step_s=STEP_S, lead_ticks=lead_ticks)
+    except (ExperimentError, LaunchError) as exc:   # the conductor's too: a ConductorError
+        raise ExperimentError(f"run '{name}': {exc} (node output: {log_path})") from None
+    return RunResult(name, program, result.bag_path, result.wall_s)
 
 
 def _progress_printer(label: str, program: Program, started: float, out: TextIO):
@@ -82,14 +95,6 @@ def _progress_printer(label: str, program: Program, started: float, out: TextIO)
             return
         next_wall[0] = now + PROGRESS_PERIOD_S
         done = min(rig_s / program.duration_s, 1.0)
-        step = f"step {plc.program_step + 1:2d}/{plc.program_step_count:2d}" if plc.program_step_count \
-            else "step  —/— "
-        print(f"[paper] {label:20s} rig {_hms(rig_s)} / {_hms(program.duration_s)} ({100 * done:5.1f} %)  "
-              f"{step} {plc.thrust_n:5.0f} N {plc.speed_rpm:4.1f} rpm {plc.interference_um:4.1f} µm  "
-              f"wall {now - started:6.1f} s", file=out, flush=True)
+        print(f"[paper] {label:20s} rig {hms(rig_s)} / {hms(program.duration_s)} ({100 * done:5.1f} %)  "
+              f"{step_text(plc)} {point_text(plc)}  wall {now - started:6.1f} s", file=out, flush=True)
     return report
-
-
-def _hms(seconds: float) -> str:
-    seconds = int(seconds)
-    return f"{seconds // 3600:d}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
