@@ -14,6 +14,7 @@ module     verb
 ``bag``        ``tbm-rig bag info|recover``
 ``play``       ``tbm-rig play``: play a bag into the graph
 ``record``     ``tbm-rig record``: record topics to a bag
+``bridge``     ``tbm-rig bridge``: serve the rig's topics live to Foxglove / Lichtblick
 ``_common``    what every verb shares (parsers, one-line errors)
 ========== ==================================================================
 
@@ -28,7 +29,8 @@ import argparse
 import importlib
 import sys
 
-VERBS = ("up", "experiment", "analyse", "calibrate", "model", "dynamics", "fit", "bag", "play", "record")
+VERBS = ("up", "experiment", "analyse", "calibrate", "model", "dynamics", "fit", "bag", "play", "record",
+         "bridge")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -33,11 +33,17 @@ from typing import Any
 
 import yaml
 
+from tbm_rig_ros.transport.bridge import BridgeError, TopicFilter, check_host, check_port
+
 from .errors import GraphError
 from .names import check_name
 from .rcl_syntax import format_parameter_value
 
-__all__ = ["DOMAIN_IDS", "GraphError", "GraphSpec", "NodeSpec", "load_graph", "parse_graph"]
+__all__ = ["BRIDGE_MODULE", "DOMAIN_IDS", "GraphError", "GraphSpec", "NodeSpec", "load_graph", "parse_graph"]
+
+BRIDGE_MODULE = "tbm_rig_ros.nodes.bridge"
+"""The live bridge's module: a graph's optional ``bridge`` node (``graphs/rig_with_bridge.yaml``),
+whose ``port``, ``host`` and ``topics`` are checked when the graph is read."""
 
 DOMAIN_IDS = range(0, 233)
 """Valid ROS_DOMAIN_IDs: Fast DDS computes ports as 7400 + 250 * domain + offset (≤ 65535)."""
@@ -205,6 +211,27 @@ def _validate_node(spec: NodeSpec) -> None:
     _validate_strings(spec, "remappings", spec.remappings)
     _validate_env(f"node {spec.name!r}", spec.env)
     _validate_options(spec)
+    if spec.module == BRIDGE_MODULE:
+        _validate_bridge(spec)
+
+
+def _check_bridge_topics(topics: Any) -> None:
+    if not isinstance(topics, list):
+        raise BridgeError(f"topics={topics!r} refused: allowed a list of topic names")
+    TopicFilter(tuple(t for t in topics if t))
+
+
+_BRIDGE_CHECKS = {"port": check_port, "host": check_host, "topics": _check_bridge_topics}
+
+
+def _validate_bridge(spec: NodeSpec) -> None:
+    """A bridge's address and topics, by the bridge's own rules (`transport.bridge`)."""
+    for name, check in _BRIDGE_CHECKS.items():
+        if name in spec.parameters:
+            try:
+                check(spec.parameters[name])
+            except BridgeError as exc:
+                raise _fail(spec, f"parameters.{name}", str(exc)) from None
 
 
 def _validate_program(spec: NodeSpec) -> None:
