@@ -142,3 +142,41 @@ def run_within(function: Callable[[], Any], limit_s: float) -> Any:
     if "error" in outcome:
         raise outcome["error"]
     return outcome.get("value")
+
+
+def run_tbm_rig_on_a_terminal(*args: str, timeout_s: float = 180.0, columns: int = 200) -> str:
+    """`run_tbm_rig`, but with a pseudo-terminal as stdout and stderr (as a user's shell gives
+    it): what the terminal received, control sequences included."""
+    import pty
+    import select
+
+    from conftest import unique_domain_id
+    env = dict(os.environ, ROS_DOMAIN_ID=str(unique_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+               COLUMNS=str(columns))
+    leader, follower = pty.openpty()
+    proc = subprocess.Popen([sys.executable, "-m", "tbm_rig_ros.cli", *args], stdin=subprocess.DEVNULL,
+                            stdout=follower, stderr=follower, env=env, start_new_session=True)
+    os.close(follower)
+    chunks: list[bytes] = []
+    try:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if select.select([leader], [], [], 0.2)[0]:
+                try:
+                    data = os.read(leader, 65536)
+                except OSError:   # every writer closed the terminal
+                    break
+                if not data:
+                    break
+                chunks.append(data)
+            elif proc.poll() is not None:
+                break
+        code = proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        os.close(leader)
+    screen = b"".join(chunks).decode("utf-8", "replace")
+    assert code == 0, screen[-4000:]
+    return screen

@@ -1,17 +1,14 @@
-"""The live bar on a terminal, plain lines elsewhere (`experiment.progress`, `paper.run_paper`)."""
+"""The live bar on a terminal, plain lines elsewhere (`experiment.progress`, `paper.run_paper`).
+End to end on a pseudo-terminal: tests/system/test_experiment_graph.py."""
 
 from __future__ import annotations
 
 import io
 import os
 import pty
-import select
-import subprocess
-import sys
 import time
 from types import SimpleNamespace
 
-import pytest
 from rich.console import Console
 
 from tbm_rig_ros.experiment import paper
@@ -74,43 +71,3 @@ def test_plain_lines_when_not_a_terminal():
     line = out.getvalue()
     assert line.startswith("[paper] run 1/1 short") and "rig 0:30:00 / 1:00:00 ( 50.0 %)" in line
     assert "\x1b[" not in line
-
-
-def _read_until_exit(fd: int, proc: subprocess.Popen, timeout_s: float) -> str:
-    chunks, deadline = [], time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        ready, _, _ = select.select([fd], [], [], 0.2)
-        if ready:
-            try:
-                data = os.read(fd, 65536)
-            except OSError:   # the child closed the terminal
-                break
-            if not data:
-                break
-            chunks.append(data)
-        elif proc.poll() is not None:
-            break
-    return b"".join(chunks).decode("utf-8", "replace")
-
-
-@pytest.mark.system
-def test_experiment_on_a_terminal_draws_the_bar(tmp_path, ros_env):
-    program = tmp_path / "p.yaml"
-    program.write_text("name: tiny\ninterference_um: 30\nsteps:\n"
-                       "  - {name: run-up, thrust_n: 0, speed_rpm: 20, duration_s: 1.5}\n"
-                       "  - {name: cut, thrust_n: 5000, speed_rpm: 20, duration_s: 10}\n")
-    leader, follower = pty.openpty()
-    proc = subprocess.Popen([sys.executable, "-m", "tbm_rig_ros.cli", "experiment", "--program", str(program),
-                             "--out", str(tmp_path / "run")], stdin=subprocess.DEVNULL, stdout=follower,
-                            stderr=follower, env=dict(os.environ, COLUMNS="200"))
-    os.close(follower)
-    try:
-        screen = _read_until_exit(leader, proc, timeout_s=120)
-        assert proc.wait(timeout=30) == 0, screen[-3000:]
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-        os.close(leader)
-    assert "experiment tiny" in screen and "rig 0:00:11 / 0:00:11" in screen and "ETA" in screen, screen[-3000:]
-    assert "[bearing_sim]" in screen   # the nodes' output still shows, above the bar
-    assert (tmp_path / "run" / "bag" / "metadata.yaml").exists()

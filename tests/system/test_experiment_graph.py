@@ -1,8 +1,9 @@
 """System test: the real graph, each node its own process, records a few seconds of rig time.
 
 Runs `tbm-rig experiment` (graph up, PLC program, recording, drain, shutdown, analysis) in its own
-ROS_DOMAIN_ID on localhost, then asserts from the bag alone — read by our reader and by rosbags —
-that every topic arrived, complete and in order.
+ROS_DOMAIN_ID on localhost, on a pseudo-terminal as a user's shell would give it, then asserts from
+the bag alone — read by our reader and by rosbags — that every topic arrived, complete and in
+order, and from the screen that the live bar was drawn.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from tbm_rig_ros.analysis import load_run  # noqa: E402
 from tbm_rig_ros.bag import BagReader  # noqa: E402
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
 from tbm_rig_ros.launch import load_graph
-from waiting import run_tbm_rig  # noqa: E402
+from waiting import run_tbm_rig_on_a_terminal  # noqa: E402
 
 pytestmark = pytest.mark.system
 
@@ -39,8 +40,16 @@ def experiment(tmp_path_factory):
     out = tmp_path_factory.mktemp("experiment")
     program = out / "program.yaml"
     program.write_text(PROGRAM)
-    output = run_tbm_rig("experiment", "--out", str(out / "run"), "--program", str(program), "--timeout-s", "120")
+    output = run_tbm_rig_on_a_terminal("experiment", "--out", str(out / "run"), "--program", str(program),
+                                       "--timeout-s", "120")
     return out / "run" / "bag", output
+
+
+def test_the_terminal_shows_the_live_bar_and_the_nodes_output(experiment):
+    _, screen = experiment
+    assert "experiment system-test" in screen and "rig 0:00:12 / 0:00:12" in screen, screen[-3000:]
+    assert "ETA" in screen and "\x1b[" in screen   # drawn in place
+    assert "[bearing_sim]" in screen and "[experiment] program 'system-test' done" in screen
 
 
 def test_every_topic_was_recorded_with_its_type(experiment):
