@@ -22,6 +22,14 @@ def one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split())
 
 
+def split_ros_args(argv: list[str]) -> tuple[list[str], list[str]]:
+    """(the verb's own arguments, what follows `--ros-args`), as a node's command line has them."""
+    if "--ros-args" not in argv:
+        return list(argv), []
+    i = argv.index("--ros-args")
+    return list(argv[:i]), list(argv[i + 1:])
+
+
 def standalone_parser(prog: str, doc: str | None, add_arguments: AddArguments) -> argparse.ArgumentParser:
     """The same parser for `python -m tbm_rig_ros.cli_NAME` and the module's `main(argv)`."""
     parser = argparse.ArgumentParser(prog=prog, description=doc,

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 
-from tbm_rig_ros.cli._common import add_subcommand, standalone_parser
+from tbm_rig_ros.cli._common import add_subcommand, split_ros_args, standalone_parser
 from tbm_rig_ros.launch.rcl_syntax import ros_args
 
 __all__ = ["main", "register", "ros_arguments"]
@@ -72,11 +72,7 @@ def run(args: argparse.Namespace, extra_ros_args: list[str] | None = None) -> in
 
 def main(argv: list[str] | None = None) -> int:
     import sys
-    argv = list(sys.argv[1:] if argv is None else argv)
-    extra = []
-    if "--ros-args" in argv:
-        i = argv.index("--ros-args")
-        argv, extra = argv[:i], argv[i + 1:]
+    argv, extra = split_ros_args(sys.argv[1:] if argv is None else argv)
     return run(standalone_parser(_PROG, __doc__, add_arguments).parse_args(argv), extra)
 
 
