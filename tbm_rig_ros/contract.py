@@ -82,6 +82,18 @@ def temperature_topic(sensor_name: str) -> str:
     return TEMPERATURE.format(name=sensor_name)
 
 
+RIG_ROOT = "/rig/"
+"""Every topic of a rig starts with it; a rig in the ROS namespace ``/cutter_01`` has its topics
+under ``/cutter_01/rig/…``. /clock and /diagnostics belong to no rig."""
+
+
+def rig_namespace(topic: str) -> str | None:
+    """The namespace of the rig a topic belongs to ("" for a rig at the root, ``/cutter_01`` for
+    ``/cutter_01/rig/plc/state``); None for a topic of no rig."""
+    at = topic.find(RIG_ROOT)
+    return None if at < 0 else topic[:at]
+
+
 @dataclass(frozen=True)
 class Topic:
     """A topic of the rig: its name (may hold ``{name}``), ROS type and QoS."""

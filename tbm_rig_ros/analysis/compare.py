@@ -55,8 +55,9 @@ class Analysis:
     steady: SteadyPrediction      # the model's steady state at the operating point (no run needed)
 
 
-def analyse_bag(path: Path, profile_file: ProfileFile | None = None) -> Analysis:
-    return analyse_run(load_run(path), profile_file)
+def analyse_bag(path: Path, profile_file: ProfileFile | None = None, rig: str | None = None) -> Analysis:
+    """`rig`: the namespace of the rig to analyse in a bag of several (`recorded.rig_namespaces`)."""
+    return analyse_run(load_run(path, rig), profile_file)
 
 
 def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None) -> Analysis:

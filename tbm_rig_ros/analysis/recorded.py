@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tbm_rig_ros import contract
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.bag import BagError, BagReader
 from tbm_rig_ros.bag.typestore import MessageDecoder, numbered
@@ -86,22 +87,50 @@ class RecordedRun:
     program_names: tuple[str, ...] = ()   # distinct non-empty PlcState.program_name, in order
 
 
-def load_run(path: Path) -> RecordedRun:
+def load_run(path: Path, rig: str | None = None) -> RecordedRun:
     """Read a bag directory; `AnalysisError` if it holds no rig data, `UnreadableBagError` (an
-    AnalysisError and a BagError) if it cannot be read or a payload does not match its schema."""
+    AnalysisError and a BagError) if it cannot be read or a payload does not match its schema.
+    `rig`: the namespace of the rig to read (`rig_namespaces`) in a bag of several; with one rig
+    it may be left out."""
     try:
         with BagReader(Path(path)) as reader:
-            return _load(reader, Path(path))
+            return _load(reader, Path(path), rig)
     except BagError as exc:
         raise UnreadableBagError(f"cannot read bag {path}: {exc}") from exc
 
 
-def _load(reader: BagReader, path: Path) -> RecordedRun:
+def rig_namespaces(topics) -> tuple[str, ...]:
+    """The namespaces of the rigs whose topics `topics` (names) hold, sorted ("" is the root)."""
+    return tuple(sorted({ns for ns in map(contract.rig_namespace, topics) if ns is not None}))
+
+
+def bag_rig_namespaces(path: Path) -> tuple[str, ...]:
+    """`rig_namespaces` of a bag directory's topics."""
+    try:
+        with BagReader(Path(path)) as reader:
+            return rig_namespaces(reader.topics)
+    except BagError as exc:
+        raise UnreadableBagError(f"cannot read bag {path}: {exc}") from exc
+
+
+def _rig_topics(topics, rig: str | None, path: Path) -> set[str]:
+    """The topics of the chosen rig plus those of no rig (/clock, /diagnostics)."""
+    rigs = rig_namespaces(topics)
+    if rig is None and len(rigs) > 1:
+        raise AnalysisError(f"bag {path} holds {len(rigs)} rigs ({', '.join(rigs)}): choose one (--rig)")
+    if rig is not None and rig not in rigs:
+        raise AnalysisError(f"bag {path} holds no rig {rig!r}: allowed {', '.join(map(repr, rigs)) or 'none'}")
+    chosen = rigs[0] if rig is None and rigs else rig
+    return {t for t in topics if contract.rig_namespace(t) in (None, chosen)}
+
+
+def _load(reader: BagReader, path: Path, rig: str | None = None) -> RecordedRun:
     decoder = MessageDecoder.for_bag(reader)
-    types = {name: info.type for name, info in reader.topics.items()}
+    wanted = _rig_topics(reader.topics, rig, path)
+    types = {name: info.type for name, info in reader.topics.items() if name in wanted}
     decoded: dict[str, list] = {t: [] for t in types}
     sequences: dict[str, list[int]] = {t: [] for t in types}
-    for number, raw in numbered(reader.messages()):
+    for number, raw in numbered(reader.messages(sorted(wanted))):
         if types[raw.topic] in DECODED:
             decoded[raw.topic].append(decoder.decode(raw, number))
         sequences[raw.topic].append(raw.sequence)

@@ -21,6 +21,9 @@ def register(sub) -> argparse.ArgumentParser:
     ana.add_argument("--profile-file", type=Path, default=None,
                      help="replay this profile file's model (e.g. from tbm-rig calibrate) instead of the "
                           "bag's model_profile (one bag only)")
+    ana.add_argument("--rig", default=None,
+                     help="one bag of several rigs: the namespace of the rig to analyse (e.g. /cutter_01); "
+                          "default: each rig in turn")
     ana.add_argument("--model-seeds", type=int, default=8,
                      help="paper report: chipping seeds of the model's own Fig. 12/13 section (0 leaves it out; "
                           "default 8, about 20 s on two cores)")
@@ -39,7 +42,7 @@ def run(args) -> int:
                   file=sys.stderr)
             return 2
         return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds)
-    return single_bag(args.bag[0], args.out, args.profile_file)
+    return single_bag(args.bag[0], args.out, args.profile_file, args.rig)
 
 
 def paper_report(bags: list[Path], out: Path, model_seeds: int = 8) -> int:
@@ -65,20 +68,39 @@ def paper_report(bags: list[Path], out: Path, model_seeds: int = 8) -> int:
     return 0
 
 
-def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None) -> int:
+def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, rig: str | None = None) -> int:
     """Print one bag's measured-vs-model table; also write it under ``out`` if given.
-    ``profile_file``: the model of that file instead of the bag's ``model_profile``."""
-    from tbm_rig_ros.analysis import AnalysisError, analyse_bag, analysis_text, write_analysis
+    ``profile_file``: the model of that file instead of the bag's ``model_profile``. A bag of
+    several rigs: the table of ``rig``, or of each rig in turn (written under ``out/<rig>``)."""
+    from tbm_rig_ros.analysis import AnalysisError
+    from tbm_rig_ros.analysis.recorded import bag_rig_namespaces
     from tbm_rig_ros.model.profile_file import ProfileFileError, load_profile_file
     try:
         loaded = None if profile_file is None else load_profile_file(profile_file)
-        analysis = analyse_bag(bag, loaded)
+        rigs = bag_rig_namespaces(bag) if rig is None else (rig,)
     except (AnalysisError, ProfileFileError) as exc:
         print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
         return 1
     if loaded is not None:
         print(f"[analyse] model: profile file {profile_file} ({loaded.base.value} profile with "
               f"{', '.join(loaded.values())} set; {loaded.provenance})")
+    if len(rigs) <= 1:
+        return _one_rig(bag, out, loaded, rig)
+    codes = []
+    for name in rigs:
+        print(f"[analyse] rig {name} ({rigs.index(name) + 1} of {len(rigs)})")
+        codes.append(_one_rig(bag, None if out is None else out / name.strip("/").replace("/", "_"), loaded, name))
+    return max(codes)
+
+
+def _one_rig(bag: Path, out: Path | None, loaded, rig: str | None) -> int:
+    """One rig's table printed (and written under ``out``); 1 with one error line if it fails."""
+    from tbm_rig_ros.analysis import AnalysisError, analyse_bag, analysis_text, write_analysis
+    try:
+        analysis = analyse_bag(bag, loaded, rig)
+    except AnalysisError as exc:
+        print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
+        return 1
     print(analysis_text(analysis))
     if out is not None:
         paths = write_analysis(analysis, out)
