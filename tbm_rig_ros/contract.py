@@ -87,6 +87,14 @@ RIG_ROOT = "/rig/"
 under ``/cutter_01/rig/…``. /clock and /diagnostics belong to no rig."""
 
 
+def in_node_namespace(topic: str) -> str:
+    """The name a node creates a rig topic under: relative (``rig/plc/state``), so that it
+    resolves in the node's namespace, as ROS names should: ``/rig/plc/state`` at the root,
+    ``/cutter_01/rig/plc/state`` for a node started with ``-r __ns:=/cutter_01``. Topics of no
+    rig (/clock, /diagnostics) stay absolute: one per graph."""
+    return topic[1:] if topic.startswith(RIG_ROOT) else topic
+
+
 def rig_namespace(topic: str) -> str | None:
     """The namespace of the rig a topic belongs to ("" for a rig at the root, ``/cutter_01`` for
     ``/cutter_01/rig/plc/state``); None for a topic of no rig."""

@@ -112,9 +112,9 @@ class BearingSimNode(Node):
         # no /clock publisher at all in wall-clock (HIL) runs: an empty /clock would be recorded
         self.clock_pub = self.create_publisher(Clock, contract.CLOCK, CLOCK_QOS) \
             if p["publish_clock"] else None
-        self.state_pub = self.create_publisher(BearingState, contract.BEARING_STATE, DATA_QOS)
-        self.vib_pub = self.create_publisher(VibrationBlock, contract.VIBRATION, DATA_QOS)
-        self.create_subscription(PlcState, contract.PLC_STATE, self._on_plc, DATA_QOS)
+        self.state_pub = self.create_publisher(BearingState, contract.in_node_namespace(contract.BEARING_STATE), DATA_QOS)
+        self.vib_pub = self.create_publisher(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), DATA_QOS)
+        self.create_subscription(PlcState, contract.in_node_namespace(contract.PLC_STATE), self._on_plc, DATA_QOS)
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/stop", self._srv_stop)
         period = 0.002 if p["real_time_factor"] == 0 else min(0.01, p["step_sec"] / p["real_time_factor"])

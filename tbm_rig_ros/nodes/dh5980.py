@@ -52,9 +52,10 @@ class Dh5980Node(Node):
         self.params = p = Parameters(self, SPECS)
         self.field = CHANNELS[p["channel"]]
         self.sensor: Dh5980 | None = None
-        topic = p["output_topic"] or contract.accel_topic(self.get_name())
+        topic = p["output_topic"] or contract.in_node_namespace(contract.accel_topic(self.get_name()))
         self.pub = self.create_publisher(AccelBlock, topic, DATA_QOS)
-        self.create_subscription(VibrationBlock, contract.VIBRATION, self._on_block, DATA_QOS)
+        self.create_subscription(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), self._on_block,
+                                 DATA_QOS)
         self.lost = 0
 
     def _sensor_for(self, source_rate_hz: float) -> Dh5980:

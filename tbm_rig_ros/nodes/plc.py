@@ -80,7 +80,7 @@ def _specs() -> list[ParamSpec]:
                   read_only=True),
         ParamSpec("state_period_sec", 0.02, "state period when ticking on the wall clock (s)",
                   0.001, 1.0),
-        ParamSpec("temperature_topic", contract.temperature_topic(contract.BODY_PROBE),
+        ParamSpec("temperature_topic", contract.in_node_namespace(contract.temperature_topic(contract.BODY_PROBE)),
                   "body probe read by the probe and over-temperature interlocks", read_only=True),
     ]
 
@@ -106,7 +106,7 @@ class PlcNode(Node):
         self._last_tick_ns: int | None = None
         self._probe_gate_waived = False           # a lagging probe waited for once: the age judges it
         self._hold_judged_ns: int | None = None   # with a lead: the clock a held tick's probe is judged at
-        self.pub = self.create_publisher(PlcState, contract.PLC_STATE, DATA_QOS)
+        self.pub = self.create_publisher(PlcState, contract.in_node_namespace(contract.PLC_STATE), DATA_QOS)
         self.probe_sub = self.create_subscription(Temperature, p["temperature_topic"],
                                                   self._on_temperature, DATA_QOS)
         for name, command in (("start", self.logic.start), ("stop", self.logic.stop),

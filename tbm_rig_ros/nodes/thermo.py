@@ -35,9 +35,10 @@ class ThermoNode(Node):
             sample_period_s=p["sample_period_sec"], time_constant_s=p["time_constant_sec"],
             noise_rms_c=p["noise_rms_c"], resolution_c=p["resolution_c"], seed=p["seed"]))
         self.variance = p["noise_rms_c"] ** 2
-        topic = p["output_topic"] or contract.temperature_topic(self.get_name())
+        topic = p["output_topic"] or contract.in_node_namespace(contract.temperature_topic(self.get_name()))
         self.pub = self.create_publisher(Temperature, topic, DATA_QOS)
-        self.create_subscription(BearingState, contract.BEARING_STATE, self._on_state, DATA_QOS)
+        self.create_subscription(BearingState, contract.in_node_namespace(contract.BEARING_STATE), self._on_state,
+                                 DATA_QOS)
 
     def _on_state(self, msg: BearingState) -> None:
         for stamp_ns, reading_c in self.probe.update(stamp_to_ns(msg.header.stamp),

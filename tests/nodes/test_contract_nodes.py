@@ -3,6 +3,7 @@ with which types and QoS, is what `contract.ROLES` says; the parameters and type
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import io
 
@@ -84,3 +85,42 @@ def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_
     for topic, profiles in offered.items():  # the graph shows a remote publisher's depth as 0
         qos = qos_of[topic]
         assert {(p.reliability, p.durability) for p in profiles} == {(qos.reliability, qos.durability)}, topic
+
+
+def test_in_a_namespace_every_rig_topic_moves_with_the_node(ros_env, ros_probe) -> None:
+    """`-r __ns:=/cutter_07` on every node: the rig's topics are the contract's under /cutter_07
+    (names are relative, as ROS names should be); /clock stays the graph's."""
+    probe, spin = ros_probe
+    ns = "/cutter_07"
+    graph = load_graph(DEFAULT_GRAPH).without("recorder").with_parameters("bearing_sim", {"autostart": False})
+    graph = dataclasses.replace(graph, nodes=tuple(dataclasses.replace(n, namespace=ns) for n in graph.nodes))
+
+    def moved(topics: dict[str, str]) -> dict[str, str]:
+        return {(ns + t if contract.rig_namespace(t) == "" else t): k for t, k in topics.items()}
+
+    want = {node.name: (moved(dict(contract.published(node))), moved(expected_reads(node))) for node in graph.nodes}
+
+    def seen() -> dict[str, tuple[dict[str, str], dict[str, str]]] | None:
+        try:
+            found = {name: namespaced_endpoints(probe, name, ns) for name in want}
+        except NodeNameNonExistentError:
+            return None
+        return found
+
+    with Launcher(graph, sink=io.StringIO()) as launcher:
+        launcher.start()
+        wait_until(lambda: seen() is not None and all(len(seen()[n][0]) >= len(want[n][0]) for n in want), 60,
+                   "every namespaced node's publishers", spin)
+        found = seen()
+    for name, (pubs, reads) in want.items():
+        published, subscribed = found[name]
+        assert published == pubs, name
+        assert {t: k for t, k in subscribed.items() if t != contract.CLOCK} == \
+            {t: k for t, k in reads.items() if t != contract.CLOCK}, name
+
+
+def namespaced_endpoints(probe, node_name: str, ns: str) -> tuple[dict[str, str], dict[str, str]]:
+    def plain(pairs):
+        return {topic: types[0] for topic, types in pairs if topic not in INFRASTRUCTURE}
+    return (plain(probe.get_publisher_names_and_types_by_node(node_name, ns)),
+            plain(probe.get_subscriber_names_and_types_by_node(node_name, ns)))
