@@ -1,4 +1,8 @@
-"""The paper report's files: tables/*.csv, figures/*.png and one self-contained report.html."""
+"""The paper report's files: tables/*.csv, figures/*.png and one self-contained report.html.
+
+The page opens with the paper's claims, one line each with its verdict (`paper.verdicts`), each
+linked to its detail section; then the collapsible overview and the sections' figures and
+collapsible row tables. No script, no external asset: images are base64 data URIs."""
 
 from __future__ import annotations
 
@@ -12,10 +16,14 @@ from tbm_rig_ros.paper.plots import draw
 from tbm_rig_ros.paper.published import (PAPER_FIG17_3X_EXPERIMENT_MPS2, PAPER_FIG17_3X_WITH_MPS2,
                                          PAPER_FIG17_3X_WITHOUT_MPS2, PAPER_MAX_ERROR_PCT)
 from tbm_rig_ros.paper.rows import COLUMNS, row_values, write_rows_csv
+import tbm_rig_ros.paper.verdicts as verdicts_module
+from tbm_rig_ros.paper.verdicts import CLAIMS, OUTCOMES, TOLERANCE_PCT, ClaimVerdict, judge_claims
 
 CSS = """body{font-family:sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;font-size:12px}
 td,th{border:1px solid #bbb;padding:2px 5px;text-align:left}th{background:#eee}td.n{text-align:right}
-img{max-width:640px;margin:4px}.note{color:#555;font-size:13px}"""
+img{max-width:640px;margin:4px}.note{color:#555;font-size:13px}summary{cursor:pointer;font-weight:bold;margin:6px 0}
+table.claims{font-size:13px}table.claims td{vertical-align:top}td.reproduced{background:#d7f0d7}
+td.not-reproduced{background:#f6d3d3}td.not-comparable{background:#e8e8e8}td.v{font-weight:bold;white-space:nowrap}"""
 SECTIONS = (("temperature", "Temperature test (Figs 9, 10, 15, 16)"), ("vibration", "Vibration test (Figs 13, 17)"),
             ("sweep", "Speed sweep: order amplitudes per speed"), ("stability", "Speed sweep: stability (Fig. 12)"),
             ("model dynamics", "Model dynamics at the paper's cases (Figs 12, 13): chipping seeds, both sensors, "
@@ -27,12 +35,24 @@ def write_report(report, out_dir: Path) -> list[Path]:
     tables, figures = out_dir / "tables", out_dir / "figures"
     tables.mkdir(parents=True, exist_ok=True)
     figures.mkdir(parents=True, exist_ok=True)
+    verdicts = judge_claims(report.rows)
     paths = [write_rows_csv(report.rows, tables / "comparison.csv"), _holds_csv(report, tables / "holds.csv"),
-             _topics_csv(report, tables / "topics.csv")]
+             _topics_csv(report, tables / "topics.csv"), _claims_csv(verdicts, tables / "claims.csv")]
     pngs = [draw(f, figures) for f in report.figures]
     page = out_dir / "report.html"
-    page.write_text(_html(report, pngs), encoding="utf-8")
+    page.write_text(_html(report, pngs, verdicts), encoding="utf-8")
     return paths + pngs + [page]
+
+
+def _claims_csv(verdicts: list[ClaimVerdict], path: Path) -> Path:
+    return write_csv(path, ["claim", "section", "paper", "emulator_shows", "verdict", "reason", "rule"],
+                     [[v.claim.key, v.claim.section, v.claim.text, v.verdict.shows, v.verdict.outcome,
+                       v.verdict.reason, v.claim.rule] for v in verdicts])
+
+
+def anchor(section: str) -> str:
+    """The id of a detail section on the page."""
+    return "sec-" + "-".join(section.split())
 
 
 def _holds_csv(report, path: Path) -> Path:
@@ -69,12 +89,12 @@ def _overview(report) -> str:
                     [[b.name, s.topic, s.type_name, s.count, s.sequence_gaps,
                       "—" if s.grid_period_ns is None else s.grid_period_ns / 1e6, s.grid_gaps, s.grid_missing]
                      for b in report.bags for s in b.run.stats.values()])
-    return f"<h2>Overview</h2>{bags}<h3>Holds found</h3>{holds}<h3>Topics and data gaps</h3>{topics}"
+    return f"<h3>Bags</h3>{bags}<h3>Holds found</h3>{holds}<h3>Topics and data gaps</h3>{topics}"
 
 
 def _method(report) -> str:
     bases = ", ".join(f"{b.value}" for b in report.order_bases)
-    return (f"<h2>How to read this</h2><ul class=note>"
+    return (f"<ul class=note>"
             "<li><b>measured</b>: the bag's sensor data; <b>model</b>: RigModel replaying the bag's recorded PLC "
             "history (same ramps and holds), variant named per row; <b>paper</b>: a number published in the paper, "
             "with its figure/section — never computed here, and never used in an error.</li>"
@@ -103,16 +123,45 @@ def _png(path: Path) -> str:
     return f'<img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
 
 
-def _html(report, pngs: list[Path]) -> str:
-    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>TBM rig vs paper</title><style>{CSS}</style>"
-             "</head><body><h1>TBM cutter-bearing rig: measurement, model and the paper side by side</h1>",
-             _overview(report), _method(report)]
+def _claims(verdicts: list[ClaimVerdict]) -> str:
+    titles = dict(SECTIONS)
+    head = "<tr><th>the paper's claim</th><th>the emulator shows</th><th>verdict</th><th>reason</th><th>details</th></tr>"
+    body = "".join(
+        f"<tr id='claim-{v.claim.key}'><td>{html.escape(v.claim.text)}</td><td>{html.escape(v.verdict.shows)}</td>"
+        f"<td class='v {'-'.join(v.verdict.outcome.split())}'>{html.escape(v.verdict.outcome)}</td>"
+        f"<td>{html.escape(v.verdict.reason)}</td><td><a href='#{anchor(v.claim.section)}'>"
+        f"{html.escape(titles.get(v.claim.section, v.claim.section))}</a></td></tr>" for v in verdicts)
+    counts = ", ".join(f"{sum(v.verdict.outcome == o for v in verdicts)} {o}" for o in OUTCOMES)
+    return (f"<h2 id='claims-title'>The paper's claims: {counts}</h2>"
+            f"<table id='claims' class='claims'>{head}{body}</table>")
+
+
+def _rules() -> str:
+    doc = (verdicts_module.__doc__ or "").split("Rules (", 1)[-1]
+    items = "".join(f"<li><b>{html.escape(c.key)}</b>: {html.escape(c.rule)}</li>" for c in CLAIMS)
+    return (f"<details><summary>How the verdicts are computed (tolerance ±{TOLERANCE_PCT:g} %, the paper's own "
+            f"max error)</summary><pre class=note>Rules ({html.escape(doc)}</pre><ul class=note>{items}</ul></details>")
+
+
+def _section(key: str, title: str, rows, imgs: str) -> str:
+    inner = "<p>not compared</p>" if not rows else (
+        imgs + f"<details><summary>{len(rows)} rows</summary>{_rows_html(rows)}</details>")
+    return f"<section id='{anchor(key)}'><h2>{html.escape(title)}</h2>{inner}</section>"
+
+
+def _html(report, pngs: list[Path], verdicts: list[ClaimVerdict]) -> str:
+    parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>TBM rig vs paper</title>"
+             f"<style>{CSS}</style></head><body><h1>TBM cutter-bearing rig: measurement, model and the paper side by "
+             "side</h1>", _claims(verdicts), _rules(),
+             f"<details><summary>Overview: {len(report.bags)} bag(s), "
+             f"{sum(len(b.holds) for b in report.bags)} holds</summary>{_overview(report)}</details>",
+             f"<details><summary>How to read the detail tables</summary>{_method(report)}</details>"]
     prefixes = {"temperature": ("fig9", "fig10", "fig15", "fig16"), "vibration": ("fig13", "fig17"),
                 "stability": ("fig12",), "model dynamics": ("model_",)}
     for key, title in SECTIONS:
         rows = [r for r in report.rows if r.section == key]
         imgs = "".join(_png(p) for p in pngs if p.stem.startswith(prefixes.get(key, ("-",))))
-        parts.append(f"<h2>{html.escape(title)}</h2>" + (imgs + _rows_html(rows) if rows else "<p>not compared</p>"))
+        parts.append(_section(key, title, rows, imgs))
     parts.append("<h2>Findings</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in report.findings)
                  + "</ul>" if report.findings else "")
     parts.append("<h2>Not compared</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in report.not_compared)
