@@ -278,11 +278,14 @@ def test_the_rig_nodes_publish_from_the_install_tree(workspace, tmp_path, ros_en
         "thermo": ros2_run(workspace, env, tmp_path, "thermo", "-p", "use_sim_time:=true"),
         "recorder": ros2_run(workspace, env, tmp_path, "recorder", "-p", "use_sim_time:=true",
                              "-p", f"output:={bag}", "-p", f"topics:={topics}"),
+        "bridge": ros2_run(workspace, env, tmp_path, "bridge", "-p", "port:=0",
+                           "-p", f"topics:=[{contract.PLC_STATE}]"),
     }
     try:
         wait_until(lambda: min(counts.values()) >= 5 or any(n.proc.poll() is not None for n in nodes.values()),
                    START_TIMEOUT_S, "every topic to publish 5 messages", spin)
         assert min(counts.values()) >= 5, (counts, {name: n.output()[-2000:] for name, n in nodes.items()})
+        assert _bridge_serves_plc_states(nodes["bridge"]) >= 3
         # the message package the nodes run on is the install's, C libraries and Python extensions
         # (the recorder takes raw messages and may load none)
         for name, node in nodes.items():
@@ -295,6 +298,17 @@ def test_the_rig_nodes_publish_from_the_install_tree(workspace, tmp_path, ros_en
     with BagReader(bag) as reader:
         assert set(recorded) <= set(reader.topics)
         assert all(sum(1 for _ in reader.messages([topic])) > 0 for topic in recorded)
+
+
+def _bridge_serves_plc_states(bridge: ChildProcess) -> int:
+    """PLC states a Foxglove protocol client receives from the install's bridge (the bridge
+    publishes no ROS topic: what it serves goes over its WebSocket)."""
+    from nodes.test_bridge_client import FoxgloveClient
+    port = re.search(r"on ws://127\.0\.0\.1:(\d+)", bridge.wait_for_line(r"serving .* on ws://", 30)).group(1)
+    with FoxgloveClient(f"ws://127.0.0.1:{port}") as client:
+        sid = client.subscribe(contract.PLC_STATE)
+        client.wait_for(lambda: client.count(sid) >= 3, 30, "three PLC states over the bridge")
+        return client.count(sid)
 
 
 def test_the_player_plays_the_sample_bag_from_the_install_tree(workspace, tmp_path, ros_env, ros_probe):
