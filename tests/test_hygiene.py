@@ -25,8 +25,15 @@ def test_every_xfail_is_strict_and_names_what_it_raises():
     assert decorators and not bad
 
 
+ENVIRONMENT_SKIPS = {"system/test_two_hosts.py"}
+"""Where a skip is allowed: for a missing privilege or tool of the machine (network namespaces
+need root and `ip`, as issue 16 says), never for a missing feature."""
+
+
 def test_no_test_skips_for_a_missing_feature():
-    assert offending(r"importorskip|pytest\.skip\(|mark\.skip|inspect\.signature") == []
+    found = offending(r"importorskip|pytest\.skip\b|mark\.skip|inspect\.signature")
+    assert [f for f in found if f.rsplit(":", 1)[0] not in ENVIRONMENT_SKIPS] == []
+    assert len(found) <= len(ENVIRONMENT_SKIPS)   # one each, in the fixture that needs the machine
 
 
 def test_no_test_writes_to_a_fixed_path_under_tmp():

@@ -3,7 +3,7 @@
 ========== ==================================================================
 module     verb
 ========== ==================================================================
-``up``         ``tbm-rig up``: start a node graph (HIL: ``--without``, ``--wall-clock``)
+``up``         ``tbm-rig up``: start a node graph (``--without``, ``--only``, ``--wall-clock``)
 ``experiment`` ``tbm-rig experiment [paper]``: run programmes, record, analyse
 ``analyse``    ``tbm-rig analyse BAG [BAG ...]``: measured vs model, or the paper report
 ``calibrate``  ``tbm-rig calibrate thermal BAG [BAG ...]``: fit the model, write a profile file;

@@ -1,8 +1,10 @@
-"""`tbm-rig up [graph.yaml] [--without NODE] [--wall-clock]`: start the rig's node graph."""
+"""`tbm-rig up [graph.yaml] [--without NODE | --only NODE,...] [--wall-clock]`: start the rig's
+node graph, or this host's part of it."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -13,22 +15,55 @@ def register(sub) -> argparse.ArgumentParser:
     up.add_argument("--without", action="append", default=[], metavar="NODE",
                     help="leave a node out: a real device publishes its topics instead, and the "
                          "graph runs on the wall clock (repeatable)")
+    up.add_argument("--only", action="append", default=[], metavar="NODE[,NODE...]",
+                    help="start only these nodes: the rest of the graph runs on other hosts "
+                         "(there with --only too), in the same ROS domain; the clock is kept")
     up.add_argument("--wall-clock", action="store_true",
                     help="run on the wall clock (HIL pacing) even with no node left out")
     up.set_defaults(func=run)
     return up
 
 
+class UsageError(ValueError):
+    """A combination of options or a value that `up` refuses (exit code 2)."""
+
+
+def only_names(values: list[str]) -> list[str]:
+    """The node names of repeated, comma-separated `--only` values; `UsageError` for an empty one."""
+    names = []
+    for value in values:
+        parts = [part.strip() for part in value.split(",")]
+        if not all(parts):
+            raise UsageError(f"--only {value!r}: empty node name; give NODE[,NODE...]")
+        names += parts
+    return names
+
+
 def run(args) -> int:
     from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
-    from tbm_rig_ros.launch import GraphError, hardware_in_the_loop, load_graph, run_graph
+    from tbm_rig_ros.launch import GraphError, load_graph, run_graph
     try:
-        graph = load_graph(args.graph or DEFAULT_GRAPH)
-        hil = hardware_in_the_loop(graph, args.without) if args.without or args.wall_clock else None
-    except (GraphError, OSError) as exc:
+        graph, lines = prepare(load_graph(args.graph or DEFAULT_GRAPH), args)
+    except (GraphError, OSError, UsageError) as exc:
         print(f"tbm-rig up: {exc}", file=sys.stderr)
         return 2
-    if hil is not None:
-        print("\n".join(f"[up] {line}" for line in hil.describe()), flush=True)
-        graph = hil.graph
+    if lines:
+        print("\n".join(f"[up] {line}" for line in lines), flush=True)
     return run_graph(graph)
+
+
+def prepare(graph, args):
+    """The graph to start and the lines saying what changed, from `--only`, `--without` and
+    `--wall-clock`."""
+    from tbm_rig_ros.launch import hardware_in_the_loop, split_graph, wall_clock
+    if args.only and args.without:
+        raise UsageError("--only and --without exclude each other: --only names the nodes that run "
+                         "here (the rest run on other hosts), --without the nodes a device replaces")
+    if args.only:
+        split = split_graph(wall_clock(graph) if args.wall_clock else graph, only_names(args.only),
+                            os.environ)
+        return split.graph, split.describe()
+    if args.without or args.wall_clock:
+        hil = hardware_in_the_loop(graph, args.without)
+        return hil.graph, hil.describe()
+    return graph, []

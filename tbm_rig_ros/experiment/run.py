@@ -22,6 +22,7 @@ from tbm_rig_ros import contract
 from tbm_rig_ros.experiment.errors import ConductorError, ExperimentError
 from tbm_rig_ros.launch.graph import GraphSpec, load_graph
 from tbm_rig_ros.launch.launcher import Launcher
+from tbm_rig_ros.launch.split import start_gate
 from tbm_rig_ros.model.profiles import Profile
 from tbm_rig_ros.plc import Program, load_program
 
@@ -69,7 +70,7 @@ def prepare_graph(graph: GraphSpec, bag_path: Path, program: Program, profile: P
     graph = graph.with_parameters("recorder", {"output": str(bag_path), "custom_data": custom})
     graph = with_plc_lead(graph, lead_ticks)
     return graph.with_parameters("bearing_sim", {"autostart": False, "real_time_factor": 0.0,
-                                                 "profile": profile.value, **_start_gate(graph)})
+                                                 "profile": profile.value, **start_gate(graph)})
 
 
 def with_plc_lead(graph: GraphSpec, ticks: int) -> GraphSpec:
@@ -106,16 +107,6 @@ def _without_probe_if_none_left(graph: GraphSpec) -> GraphSpec:
     for plc in [n.name for n in graph.nodes if n.module == contract.PLC]:
         graph = graph.with_parameters(plc, {"probe_required": False})
     return graph
-
-
-def _start_gate(graph: GraphSpec) -> dict[str, int]:
-    """How many readers of the simulator's output the graph has: the simulator waits for all."""
-    recorded = set(_recorded_topics(graph))
-
-    def count(topic: str) -> int:
-        return len(contract.readers(graph.nodes, topic)) + (topic in recorded)
-    return {"min_vibration_subscribers": count(contract.VIBRATION),
-            "min_state_subscribers": count(contract.BEARING_STATE)}
 
 
 def run_experiment(out_dir: Path, program_path: Path | Program | None = None,

@@ -13,9 +13,10 @@ processes.
 | ``launcher``   | ``Launcher``: start, supervise (required/respawn), escalate stop   |
 | ``run``        | ``run_graph``: foreground run with SIGINT/SIGTERM handling        |
 | ``hil``        | wall-clock graph with real devices in place of left-out nodes     |
+| ``split``      | part of the graph on this host, the rest on others (``--only``)    |
 | ``errors``     | ``LaunchError`` and its subclasses ``GraphError``, ``NodeStartError`` |
 
-Command line: ``python -m tbm_rig_ros.launch graph.yaml [--without NODE ...]``.
+Command line: ``python -m tbm_rig_ros.launch graph.yaml [--without NODE ... | --only NODE,...]``.
 """
 from .command import node_command
 from .errors import GraphError, LaunchError, NodeStartError
@@ -24,6 +25,7 @@ from .hil import HardwareInTheLoop, hardware_in_the_loop, wall_clock
 from .launcher import Launcher, Phase
 from .rcl_syntax import format_parameter_value
 from .run import run_graph
+from .split import SplitGraph, split_graph
 
 __all__ = [
     "GraphError",
@@ -34,11 +36,13 @@ __all__ = [
     "NodeSpec",
     "NodeStartError",
     "Phase",
+    "SplitGraph",
     "format_parameter_value",
     "hardware_in_the_loop",
     "load_graph",
     "node_command",
     "parse_graph",
     "run_graph",
+    "split_graph",
     "wall_clock",
 ]

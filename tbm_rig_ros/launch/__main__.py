@@ -1,4 +1,4 @@
-"""``python -m tbm_rig_ros.launch graph.yaml [--without NODE ...]``."""
+"""``python -m tbm_rig_ros.launch graph.yaml [--without NODE ... | --only NODE ...]``."""
 from __future__ import annotations
 
 import argparse
@@ -20,9 +20,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--without", action="append", default=[], metavar="NODE",
         help="do not start this node (e.g. to run it by hand); repeatable",
     )
+    parser.add_argument(
+        "--only", action="append", default=[], metavar="NODE",
+        help="start only this node (the rest run elsewhere); repeatable; not with --without",
+    )
     args = parser.parse_args(argv)
+    if args.only and args.without:
+        parser.error("--only and --without exclude each other")
     try:
-        graph = load_graph(args.graph).without(args.without)
+        graph = load_graph(args.graph)
+        graph = graph.only(args.only) if args.only else graph.without(args.without)
     except (GraphError, OSError) as exc:
         parser.error(str(exc))
     return run_graph(graph)

@@ -110,6 +110,18 @@ class GraphSpec:
         kept = tuple(node for node in self.nodes if node.name not in removed)
         return dataclasses.replace(self, nodes=kept)
 
+    def only(self, names: str | Iterable[str]) -> GraphSpec:
+        """A copy with just the named nodes, in the graph's order (the others run elsewhere);
+        ``GraphError`` naming every unknown name and the graph's nodes."""
+        kept = {names} if isinstance(names, str) else set(names)
+        if not kept:
+            raise GraphError(f"graph {self.name!r}: no node named to keep; nodes: {self._listing()}")
+        unknown = sorted(kept - set(self.node_names))
+        if unknown:
+            which = ("node " if len(unknown) == 1 else "nodes ") + ", ".join(map(repr, unknown))
+            raise GraphError(f"graph {self.name!r} has no {which}; nodes: {self._listing()}")
+        return dataclasses.replace(self, nodes=tuple(n for n in self.nodes if n.name in kept))
+
     def with_parameters(self, node_name: str, parameters: Mapping[str, Any]) -> GraphSpec:
         """A copy in which ``node_name`` has ``parameters`` set on top of its own."""
         old = self.node(node_name)

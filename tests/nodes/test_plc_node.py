@@ -34,7 +34,8 @@ def test_remapped_node_name_namespace_and_params_file(ros_env, ros_probe, tmp_pa
     params = tmp_path / "plc.yaml"
     params.write_text("/**:\n  ros__parameters:\n    interference_um: 25.0\n    use_sim_time: false\n")
     states: list[PlcState] = []
-    node.create_subscription(PlcState, "/rig/plc/state", states.append, 10)
+    # the rig's topics are relative names: in namespace /bench the state is /bench/rig/plc/state
+    node.create_subscription(PlcState, "/bench/rig/plc/state", states.append, 10)
     with ChildProcess.python("-m", "tbm_rig_ros.nodes.plc", "--ros-args", "--params-file", str(params),
                              "-r", "__node:=plc_b", "-r", "__ns:=/bench", env=ros_env):
         wait_until(lambda: ("plc_b", "/bench") in node.get_node_names_and_namespaces(), 20,
