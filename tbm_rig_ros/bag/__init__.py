@@ -22,7 +22,7 @@ from .reader import BagReader, RawMessage
 from .recover import FileRecovery, RecoveryReport, recover_bag
 from .schema import default_search_paths, message_definition, type_hash
 from .typestore import typestore_from_bag
-from .writer import BagWriter
+from .writer import BagWriter, PartialWrite
 
 __all__ = [
     "DURATION_INFINITE_NS",
@@ -30,6 +30,7 @@ __all__ = [
     "BagMetadata",
     "BagReader",
     "BagWriter",
+    "PartialWrite",
     "CdrReader",
     "FileInfo",
     "FileRecovery",

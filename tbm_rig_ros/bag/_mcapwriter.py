@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import struct
 from collections import defaultdict
+from collections.abc import Sequence
 from typing import BinaryIO
 
 from mcap.data_stream import RecordBuilder
@@ -91,17 +92,15 @@ class _Chunk:
     def empty(self) -> bool:
         return self.size == 0
 
-    def add(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int) -> None:
-        head = MESSAGE_HEAD.pack(Opcode.MESSAGE, MESSAGE_FIXED + len(data), channel_id, sequence,
-                                  log_time, publish_time)
-        if self.size:
-            self.start, self.end = min(self.start, log_time), max(self.end, log_time)
-        else:
-            self.start = self.end = log_time
-        self.indexes.setdefault(channel_id, []).append((log_time, self.size))
-        self.pieces += (head, data)
-        self.size += len(head) + len(data)
-        self.crc = crc32(data, crc32(head, self.crc))
+    def pending(self) -> tuple[bytes, int]:
+        """The records not yet on disk as one string, and the chunk's CRC once they are (one CRC
+        call per write instead of two per message). Nothing changes until `written`."""
+        records = b"".join(self.pieces)
+        return records, crc32(records, self.crc)
+
+    def written(self, crc: int) -> None:
+        """The pending records are on disk (a failed write keeps them pending, for the retry)."""
+        self.crc, self.pieces, self.disk_size = crc, [], self.size
 
 
 class LeanWriter:
@@ -161,17 +160,46 @@ class LeanWriter:
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int,
                     sequence: int = 0) -> None:
-        if not self._chunk.empty and self._chunk.size + MESSAGE_HEAD.size + len(data) > self._chunk_size:
-            self._end_chunk()  # first: if writing fails, the message is not taken
-        stats = self._stats
-        if stats.message_count == 0:
-            stats.message_start_time = stats.message_end_time = log_time
-        else:
-            stats.message_start_time = min(stats.message_start_time, log_time)
-            stats.message_end_time = max(stats.message_end_time, log_time)
-        stats.message_count += 1
-        stats.channel_message_counts[channel_id] += 1
-        self._chunk.add(channel_id, log_time, data, publish_time, sequence)
+        _, error = self.add_messages(channel_id, ((data, log_time, publish_time, sequence),))
+        if error is not None:
+            raise error
+
+    def add_messages(self, channel_id: int, items: Sequence[tuple[bytes, int, int, int]]
+                     ) -> tuple[int, Exception | None]:
+        """`add_message` for each ``(data, log_time, publish_time, sequence)``, in one loop (a
+        recorder's drain: 2-3x less Python per message); (how many were added, the error that
+        stopped it or None)."""
+        pack, head_size, limit = MESSAGE_HEAD.pack, MESSAGE_HEAD.size, self._chunk_size
+        added, error = 0, None
+        try:
+            for data, log_time, publish_time, sequence in items:
+                chunk = self._chunk
+                if chunk.size and chunk.size + head_size + len(data) > limit:
+                    self._end_chunk()  # first: if writing fails, the message is not taken
+                    chunk = self._chunk
+                if chunk.size:
+                    chunk.start, chunk.end = min(chunk.start, log_time), max(chunk.end, log_time)
+                else:
+                    chunk.start = chunk.end = log_time
+                chunk.indexes.setdefault(channel_id, []).append((log_time, chunk.size))
+                chunk.pieces += (pack(Opcode.MESSAGE, MESSAGE_FIXED + len(data), channel_id, sequence, log_time,
+                                      publish_time), data)
+                chunk.size += head_size + len(data)
+                added += 1
+        except Exception as exc:  # noqa: BLE001 - a chunk that could not be written: the caller's to raise
+            error = exc
+        if added:
+            self._count(channel_id, items[:added])
+        return added, error
+
+    def _count(self, channel_id: int, items: Sequence[tuple[bytes, int, int, int]]) -> None:
+        stats, times = self._stats, [item[1] for item in items]
+        lo, hi = min(times), max(times)
+        if stats.message_count:
+            lo, hi = min(lo, stats.message_start_time), max(hi, stats.message_end_time)
+        stats.message_start_time, stats.message_end_time = lo, hi
+        stats.message_count += len(items)
+        stats.channel_message_counts[channel_id] += len(items)
 
     def _end_chunk(self) -> None:
         """Write the chunk in its final form with its message indexes; start a new one."""
@@ -187,29 +215,29 @@ class LeanWriter:
         chunk, stream = self._chunk, self._stream
         if chunk.disk_offset is None:
             chunk.disk_offset = stream.tell()
-        if self._compress is not None:
-            records = self._compress(b"".join(chunk.pieces))
-            head = self._chunk_head(chunk, len(records))
-            stream.seek(chunk.disk_offset)
-            stream.write(head)
-            stream.write(records)
+        records, crc = chunk.pending()
+        if self._compress is not None:   # a compressed chunk is written once, whole
+            records = self._compress(records)
             records_size = len(records)
+            stream.seek(chunk.disk_offset)
+            stream.write(self._chunk_head(chunk, records_size, crc))
+            stream.write(records)
         else:
             records_size = chunk.size
-            head = self._chunk_head(chunk, records_size)
+            head = self._chunk_head(chunk, records_size, crc)
             records_start = chunk.disk_offset + len(head)
             stream.seek(records_start + chunk.disk_size)  # new records after those on disk ...
-            stream.write(b"".join(chunk.pieces))  # one copy: 2x faster than writelines at 40 kB
+            stream.write(records)   # one copy: 2x faster than writelines of the pieces at 40 kB
             stream.seek(chunk.disk_offset)                 # ... then the head that covers them
             stream.write(head)
             stream.seek(records_start + records_size)
-            chunk.pieces, chunk.disk_size = [], chunk.size
+        chunk.written(crc)
         return records_size
 
-    def _chunk_head(self, chunk: _Chunk, records_size: int) -> bytes:
+    def _chunk_head(self, chunk: _Chunk, records_size: int, crc: int) -> bytes:
         name = self._compression.encode()
         length = 8 + 8 + 8 + 4 + 4 + len(name) + 8 + records_size
-        return (_CHUNK_HEAD.pack(Opcode.CHUNK, length, chunk.start, chunk.end, chunk.size, chunk.crc)
+        return (_CHUNK_HEAD.pack(Opcode.CHUNK, length, chunk.start, chunk.end, chunk.size, crc)
                 + struct.pack("<I", len(name)) + name + struct.pack("<Q", records_size))
 
     def _write_message_indexes(self, chunk: _Chunk, records_size: int) -> ChunkIndex:

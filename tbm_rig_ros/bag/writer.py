@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from struct import error as struct_error
@@ -101,6 +101,15 @@ class _FileStats:
         self.topic_counts[topic] = self.topic_counts.get(topic, 0) + 1
         return self.topic_counts[topic] == 1
 
+    def add_many(self, topic: str, count: int, lo_ns: int, hi_ns: int) -> bool:
+        """Count `count` messages logged in [lo_ns, hi_ns]; True if they are the topic's first here."""
+        self.count += count
+        self.start_ns = lo_ns if self.start_ns is None else min(self.start_ns, lo_ns)
+        self.end_ns = max(self.end_ns, hi_ns)
+        before = self.topic_counts.get(topic, 0)
+        self.topic_counts[topic] = before + count
+        return before == 0
+
     def info(self, name: str) -> FileInfo:
         """The ``files`` entry of metadata.yaml for this file."""
         if not self.count or self.start_ns is None:
@@ -125,8 +134,40 @@ def _check_custom_data(custom_data: Mapping[str, str] | None) -> None:
 
 def _check_time(name: str, value: int) -> None:
     """BagError unless ``value`` is an int usable as an MCAP uint64 timestamp (ns)."""
+    if type(value) is int and 0 <= value < _UINT64_LIMIT:
+        return
     if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value < _UINT64_LIMIT:
         raise BagError(f"{name} must be an int of nanoseconds in [0, 2**64), got {value!r}")
+
+
+def _valid_items(messages: Iterable[tuple[bytes, int, int, int]]
+                 ) -> tuple[list[tuple[bytes, int, int, int]], BagError | None]:
+    """The messages up to the first invalid one (bytes payloads), and that one's error or None."""
+    items: list[tuple[bytes, int, int, int]] = []
+    for data, log_time_ns, publish_ns, sequence in messages:
+        try:
+            _check_time("log_time_ns", log_time_ns)
+            _check_time("publish_time_ns", publish_ns)
+            _check_sequence(sequence)
+        except BagError as exc:
+            return items, exc
+        items.append((data if isinstance(data, bytes) else bytes(data), log_time_ns, publish_ns, sequence))
+    return items, None
+
+
+def _check_sequence(sequence: int) -> None:
+    if type(sequence) is int and 0 <= sequence < _UINT32_LIMIT:
+        return
+    if isinstance(sequence, bool) or not isinstance(sequence, int) or not 0 <= sequence < _UINT32_LIMIT:
+        raise BagError(f"sequence must be an int in [0, 2**32), got {sequence!r}")
+
+
+class PartialWrite(BagError):
+    """`BagWriter.write_many` stopped at a message it could not write; ``written`` went in before it."""
+
+    def __init__(self, message: str, written: int) -> None:
+        super().__init__(message)
+        self.written = written
 
 
 class BagWriter:
@@ -272,31 +313,80 @@ class BagWriter:
         BagError means the message was not taken; once this returns, the message is in the bag
         (on disk by the next successful flush).
         """
+        publish = log_time_ns if publish_time_ns is None else publish_time_ns
+        self.write_many(topic, ((data, log_time_ns, publish, sequence),))
+
+    def write_many(self, topic: str, messages: Iterable[tuple[bytes, int, int, int]]) -> int:
+        """Append messages ``(data, log_time_ns, publish_time_ns, sequence)`` of one topic, each
+        as :meth:`write` does, under one lock (a recorder's drain); how many were written.
+        ``PartialWrite`` (a BagError) names how many went in before one could not."""
         with self._lock:
             self._check_open()
             entry = self._topics.get(topic)
             if entry is None:
                 raise BagError(f"topic {topic!r} was not added to bag {self.path}")
-            publish = log_time_ns if publish_time_ns is None else publish_time_ns
-            _check_time("log_time_ns", log_time_ns)
-            _check_time("publish_time_ns", publish)
-            if isinstance(sequence, bool) or not isinstance(sequence, int) \
-                    or not 0 <= sequence < _UINT32_LIMIT:
-                raise BagError(f"sequence must be an int in [0, 2**32), got {sequence!r}")
-            payload = data if isinstance(data, bytes) else bytes(data)
-            if self._split_due(log_time_ns):
-                self._split_locked()
-            self._mcap_call(self._mcap.add_message, entry.channel_id, log_time_ns, payload,
-                            publish, sequence)
-            entry.count += 1
-            self._start_ns = log_time_ns if self._start_ns is None else min(self._start_ns,
-                                                                           log_time_ns)
-            self._end_ns = max(self._end_ns, log_time_ns)
-            first_in_file = self._file.add(topic, log_time_ns)
-            if not self._pending:
-                self._pending, self._pending_since_ns = True, self._monotonic_ns()
-            if first_in_file or self._flush_due():
-                self._flush_after_write(metadata=first_in_file or self._metadata_due())
+            if self._max_size_bytes or self._max_duration_ns:   # a split may fall between any two
+                return self._write_each(entry, messages)
+            items, invalid = _valid_items(messages)
+            written, first_in_file, error = self._append_all(entry, items)
+            self._after_append(written, first_in_file)
+            if error is not None:
+                raise PartialWrite(f"writing {self.path / self.file_name} failed: {error}", written) from error
+            if invalid is not None:
+                raise PartialWrite(str(invalid), written) from invalid
+            return written
+
+    def _write_each(self, entry: _Topic, messages: Iterable[tuple[bytes, int, int, int]]) -> int:
+        """`write_many` one message at a time (the bag splits by size or duration)."""
+        written, first_in_file = 0, False
+        try:
+            for data, log_time_ns, publish_ns, sequence in messages:
+                first_in_file |= self._append(entry, data, log_time_ns, publish_ns, sequence)
+                written += 1
+        except BagError as exc:
+            raise PartialWrite(str(exc), written) from exc
+        finally:
+            self._after_append(written, first_in_file)
+        return written
+
+    def _append_all(self, entry: _Topic, items: list[tuple[bytes, int, int, int]]
+                    ) -> tuple[int, bool, Exception | None]:
+        """Valid items into the current file in one call: (how many went in, whether one was its
+        topic's first in the file, the error that stopped it or None)."""
+        if not items:
+            return 0, False, None
+        written, error = self._mcap.add_messages(entry.channel_id, items)
+        if not written:
+            return 0, False, error
+        times = [item[1] for item in items[:written]]
+        lo, hi = min(times), max(times)
+        entry.count += written
+        self._start_ns = lo if self._start_ns is None else min(self._start_ns, lo)
+        self._end_ns = max(self._end_ns, hi)
+        return written, self._file.add_many(entry.name, written, lo, hi), error
+
+    def _append(self, entry: _Topic, data: bytes, log_time_ns: int, publish_ns: int, sequence: int) -> bool:
+        """One message into the current file; True if it is its topic's first there."""
+        _check_time("log_time_ns", log_time_ns)
+        _check_time("publish_time_ns", publish_ns)
+        _check_sequence(sequence)
+        payload = data if isinstance(data, bytes) else bytes(data)
+        if self._split_due(log_time_ns):
+            self._split_locked()
+        self._mcap_call(self._mcap.add_message, entry.channel_id, log_time_ns, payload, publish_ns, sequence)
+        entry.count += 1
+        self._start_ns = log_time_ns if self._start_ns is None else min(self._start_ns, log_time_ns)
+        self._end_ns = max(self._end_ns, log_time_ns)
+        return self._file.add(entry.name, log_time_ns)
+
+    def _after_append(self, written: int, first_in_file: bool) -> None:
+        """Mark new data pending; flush if a topic's first message in the file came or it is due."""
+        if not written:
+            return
+        if not self._pending:
+            self._pending, self._pending_since_ns = True, self._monotonic_ns()
+        if first_in_file or self._flush_due():
+            self._flush_after_write(metadata=first_in_file or self._metadata_due())
 
     def _flush_after_write(self, metadata: bool) -> None:
         """A flush due after a write. The message is in the writer already, so a failure (disk

@@ -44,7 +44,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from tbm_rig_ros import contract
-from tbm_rig_ros.bag import BagError, BagWriter
+from tbm_rig_ros.bag import BagError, BagWriter, PartialWrite
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, STATUS_QOS, bag_qos_profiles, rclpy_qos
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.rcl_take import SerializedTaker
@@ -163,26 +163,31 @@ class RecorderNode(Node):
                                f"{profile.reliability}/{profile.durability}")
 
     def _drain(self, topic: str, taker: SerializedTaker, limit: int) -> None:
-        """Take and write up to `limit` queued messages of `topic`."""
-        counts, writer = self.counts[topic], self.writer
+        """Take up to `limit` queued messages of `topic`, then write them in one call."""
+        counts, now_ns = self.counts[topic], self.now_ns
         is_clock = topic == contract.CLOCK and self.sim_time
+        batch = []
         for data, gid, sequence, source_ns in taker.take_queued(limit):
             if is_clock:
                 self.rig_now_ns = clock_ns(data)
             counts.on_received(gid, sequence)
-            try:
-                writer.write(topic, data, self.now_ns(), source_ns, sequence % _UINT32)
-            except BagError as exc:
-                self._report_write_failure(topic, exc)
-                continue
-            counts.written += 1
+            batch.append((data, now_ns(), source_ns, sequence % _UINT32))
+        if not batch:
+            return
+        try:
+            counts.written += self.writer.write_many(topic, batch)
+        except PartialWrite as exc:
+            counts.written += exc.written
+            self._report_write_failure(topic, exc, len(batch) - exc.written)
+        except BagError as exc:
+            self._report_write_failure(topic, exc, len(batch))
 
-    def _report_write_failure(self, topic: str, exc: BagError) -> None:
-        """A message that could not be written stays counted as received and not written."""
-        self.write_failures += 1
-        if self.write_failures <= 5 or self.write_failures % 1000 == 0:
-            self.get_logger().error(f"{topic}: message not written ({self.write_failures} so far): "
-                                    f"{exc}")
+    def _report_write_failure(self, topic: str, exc: BagError, lost: int) -> None:
+        """Messages that could not be written stay counted as received and not written."""
+        before, self.write_failures = self.write_failures, self.write_failures + lost
+        if before < 5 or before // 1000 != self.write_failures // 1000:
+            self.get_logger().error(f"{topic}: message not written ({lost} of this drain, {self.write_failures} "
+                                    f"so far): {exc}")
 
     def _own_sim_time(self) -> bool:
         """In sim time the recorder keeps its own rig clock from the raw /clock messages and turns
