@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import signal
 import sys
 
 VERBS = ("up", "experiment", "analyse", "calibrate", "model", "dynamics", "fit", "bag", "play", "record",
@@ -39,6 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     if not hasattr(args, "func"):
         parser.print_help()
         return 2
+    _restore_sigint()
     try:
         return args.func(args)
     except KeyboardInterrupt:
@@ -54,3 +56,12 @@ def _parser() -> argparse.ArgumentParser:
     for verb in VERBS:
         importlib.import_module(f"tbm_rig_ros.cli.{verb}").register(sub)
     return parser
+
+
+def _restore_sigint() -> None:
+    """Ctrl-C (SIGINT) stops a verb even when it was started in the background by a script: a
+    non-interactive shell starts such a process with SIGINT ignored, and Python then installs no
+    KeyboardInterrupt handler (a `kill -INT` did nothing: a clean-clone run found it)."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+

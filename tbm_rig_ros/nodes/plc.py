@@ -71,7 +71,7 @@ def _specs() -> list[ParamSpec]:
                   "a probe (readings that do arrive are still checked)"),
         ParamSpec("probe_timeout_sec", PROBE.timeout_s, "longest silence of the body probe while "
                   "running, in rig time (s)", TIMEOUT_MIN_S, TIMEOUT_MAX_S),
-        ParamSpec("probe_lag_wait_sec", 1.0, "sim time only: wall time a tick with an overdue probe "
+        ParamSpec("probe_lag_wait_sec", 3.0, "sim time only: wall time a tick with an overdue probe "
                   "reading waits for a probe lagging behind the simulator before it faults (s); "
                   "keep below bearing_sim's plc_timeout_sec", 0.0, 4.0),
         ParamSpec("lead_ticks", 0, "sim time only: how many simulator steps ahead of /clock (and of "
