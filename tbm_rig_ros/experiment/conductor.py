@@ -148,11 +148,14 @@ class Conductor:
         raise ConductorError(f"program '{program.name}' abandoned at rig time {rig_s:.2f} s: "
                              f"PLC {Mode(cause.mode).name}: {cause.status}")
 
-    def wait_until_drained(self, timeout_s: float) -> None:
-        """Two consecutive recorder reports with the same counts after the simulator stopped."""
+    def wait_until_drained(self, timeout_s: float, quiet_reports: int = 2) -> None:
+        """`quiet_reports` consecutive recorder reports with the same counts after the simulator
+        stopped. On one host 2 do (shared memory delivers at once); across hosts a lost UDP
+        datagram of a reliable topic is resent only after the writer's next heartbeat (Fast DDS:
+        3 s), so the recorder's counts can stand still that long before the tail arrives."""
         seen = len(self.recorder_reports)
 
         def drained() -> bool:
             fresh = self.recorder_reports[seen:]
-            return len(fresh) >= 2 and fresh[-1] == fresh[-2]
+            return len(fresh) >= quiet_reports and all(r == fresh[-1] for r in fresh[-quiet_reports:])
         self.wait_for(drained, timeout_s, "the recorder to drain")

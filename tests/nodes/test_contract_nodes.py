@@ -109,8 +109,11 @@ def test_in_a_namespace_every_rig_topic_moves_with_the_node(ros_env, ros_probe) 
 
     with Launcher(graph, sink=io.StringIO()) as launcher:
         launcher.start()
-        wait_until(lambda: seen() is not None and all(len(seen()[n][0]) >= len(want[n][0]) for n in want), 60,
-                   "every namespaced node's publishers", spin)
+        def complete() -> bool:
+            found = seen()
+            return found is not None and all(len(found[n][0]) >= len(want[n][0]) and
+                                             len(found[n][1]) >= len(want[n][1]) for n in want)
+        wait_until(complete, 60, "every namespaced node's publishers and subscriptions", spin)
         found = seen()
     for name, (pubs, reads) in want.items():
         published, subscribed = found[name]

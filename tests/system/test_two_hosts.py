@@ -83,7 +83,8 @@ with Conductor() as conductor:
     conductor.start_simulator()
     conductor.follow_program(program, 60, lambda rig_s, plc: None)
     conductor.stop_simulator()
-    conductor.wait_until_drained(timeout_s=60)
+    # across hosts a lost datagram is resent at the next heartbeat (3 s): counts still for 4 s
+    conductor.wait_until_drained(timeout_s=60, quiet_reports=9)
 print(f"conducted in {time.monotonic() - started:.2f} s", flush=True)
 '''
 
