@@ -3,7 +3,7 @@ the rig's graph across hosts (tests/system/test_two_hosts.py).
 
 Each namespace has `lo` and its end of the veth up, an address on a private /24 and the multicast
 route 224.0.0.0/4 on the veth (Fast DDS discovers over multicast: without the route nothing is
-found; /work/shared/design/ecosystem-notes.md, "DDS across hosts"). Root and `ip` are needed;
+found; the design notes, ecosystem-notes.md, "DDS across hosts"). Root and `ip` are needed;
 `TwoHosts.create` raises `NamespacesUnavailable` naming the failing command and its stderr.
 `TwoHosts.delete` stops every process still in either namespace (SIGINT, then SIGKILL) and
 deletes both (the veth goes with them).

@@ -9,7 +9,7 @@ output is not a terminal (a pipe, a file, CI), the callers print plain lines as 
 
 from __future__ import annotations
 
-from typing import Any, TextIO
+from typing import Any, Callable, TextIO
 
 from rich.console import Console
 from rich.progress import BarColumn, TaskID, TextColumn, TimeElapsedColumn, TimeRemainingColumn
@@ -48,14 +48,15 @@ class LiveBar:
     """Live bars for one or more runs (a context manager); `run(label, program)` gives the
     `progress(rig_s, plc_state)` callback of one run."""
 
-    def __init__(self, out: TextIO, console: Console | None = None) -> None:
+    def __init__(self, out: TextIO, console: Console | None = None,
+                 get_time: Callable[[], float] | None = None) -> None:
         self._bars = RichProgress(
             TextColumn("{task.description}"), BarColumn(bar_width=24),
             TextColumn("rig {task.fields[rig]}"), TextColumn("{task.fields[step]}"),
             TextColumn("{task.fields[point]}"), TextColumn("wall"), TimeElapsedColumn(),
             TextColumn("ETA"), TimeRemainingColumn(),
             console=console or Console(file=out), refresh_per_second=REFRESH_PER_S,
-            redirect_stdout=True, redirect_stderr=True)
+            redirect_stdout=True, redirect_stderr=True, get_time=get_time)
         self._current: TaskID | None = None
 
     def __enter__(self) -> LiveBar:

@@ -43,11 +43,11 @@ def test_is_terminal_only_for_a_tty():
 def test_live_bar_shows_rig_time_step_point_and_eta():
     screen = io.StringIO()
     console = Console(file=screen, force_terminal=True, width=200, color_system=None)
-    with LiveBar(screen, console=console) as bar:
+    wall_s = iter(range(10_000))   # a clock of its own: one wall second per reading of it
+    with LiveBar(screen, console=console, get_time=lambda: float(next(wall_s))) as bar:
         report = bar.run("run 1/1 short", PROGRAM)
         for rig_s in (0.0, 600.0, 1200.0, 1800.0):
             report(rig_s, _plc(1, 5000.0))
-            time.sleep(0.3)
         print("a line printed meanwhile")
     text = screen.getvalue()
     assert "run 1/1 short" in text and "rig 0:30:00 / 1:00:00" in text
