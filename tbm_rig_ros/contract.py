@@ -95,6 +95,15 @@ def in_node_namespace(topic: str) -> str:
     return topic[1:] if topic.startswith(RIG_ROOT) else topic
 
 
+def in_namespace(namespace: str | None, topic: str) -> str:
+    """Where a rig topic resolves for a node in ``namespace`` (`in_node_namespace`):
+    ``/cutter_01/rig/plc/state`` for ``/rig/plc/state`` in ``/cutter_01``; other topics, and
+    every topic at the root, unchanged."""
+    if not namespace or namespace == "/" or not topic.startswith(RIG_ROOT):
+        return topic
+    return namespace.rstrip("/") + topic
+
+
 def rig_namespace(topic: str) -> str | None:
     """The namespace of the rig a topic belongs to ("" for a rig at the root, ``/cutter_01`` for
     ``/cutter_01/rig/plc/state``); None for a topic of no rig."""
@@ -139,6 +148,8 @@ class NodeLike(Protocol):
     def parameters(self) -> Mapping[str, Any]: ...
     @property
     def remappings(self) -> Mapping[str, str]: ...
+    @property
+    def namespace(self) -> str | None: ...
 
 
 @dataclass(frozen=True)
@@ -160,9 +171,13 @@ class Port:
         return self.topic.of(self.owner or node_name)
 
     def name(self, node: NodeLike) -> str:
-        """The topic as `node` uses it, after its parameters and remappings."""
+        """The topic as `node` uses it, after its parameters, its namespace and remappings."""
         renamed = node.parameters.get(self.parameter) if self.parameter else None
-        topic = renamed if isinstance(renamed, str) and renamed else self.default(node.name)
+        if isinstance(renamed, str) and renamed:  # as given: absolute, or in the namespace
+            ns = (node.namespace or "").rstrip("/")
+            topic = renamed if renamed.startswith("/") else f"{ns}/{renamed}"
+        else:
+            topic = in_namespace(node.namespace, self.default(node.name))
         return node.remappings.get(topic, topic)
 
 

@@ -1,5 +1,5 @@
-"""`tbm-rig up [graph.yaml] [--without NODE | --only NODE,...] [--wall-clock]`: start the rig's
-node graph, or this host's part of it."""
+"""`tbm-rig up [graph.yaml] [--rigs N] [--without NODE | --only NODE,...] [--wall-clock]`: start
+the rig's node graph (or N rigs of it), or this host's part of it."""
 
 from __future__ import annotations
 
@@ -18,6 +18,9 @@ def register(sub) -> argparse.ArgumentParser:
     up.add_argument("--only", action="append", default=[], metavar="NODE[,NODE...]",
                     help="start only these nodes: the rest of the graph runs on other hosts "
                          "(there with --only too), in the same ROS domain; the clock is kept")
+    up.add_argument("--rigs", type=int, default=None, metavar="N",
+                    help="N rigs, each in its namespace /cutter_01 ... (nodes cutter_01/plc ...), "
+                         "one recorder for all; on the wall clock")
     up.add_argument("--wall-clock", action="store_true",
                     help="run on the wall clock (HIL pacing) even with no node left out")
     up.set_defaults(func=run)
@@ -53,17 +56,23 @@ def run(args) -> int:
 
 
 def prepare(graph, args):
-    """The graph to start and the lines saying what changed, from `--only`, `--without` and
-    `--wall-clock`."""
-    from tbm_rig_ros.launch import hardware_in_the_loop, split_graph, wall_clock
+    """The graph to start and the lines saying what changed, from `--rigs`, `--only`,
+    `--without` and `--wall-clock`."""
+    from tbm_rig_ros.launch import hardware_in_the_loop, many_rigs, split_graph, wall_clock
+    lines = []
+    if args.rigs is not None:
+        graph = many_rigs(graph, args.rigs)
+        spaces = sorted({node.namespace for node in graph.nodes if node.namespace})
+        lines = [f"{args.rigs} rigs in {spaces[0]}" + (f" … {spaces[-1]}" if len(spaces) > 1 else "")
+                 + "; wall clock (each simulator paced at real-time factor 1, no /clock)"]
     if args.only and args.without:
         raise UsageError("--only and --without exclude each other: --only names the nodes that run "
                          "here (the rest run on other hosts), --without the nodes a device replaces")
     if args.only:
         split = split_graph(wall_clock(graph) if args.wall_clock else graph, only_names(args.only),
                             os.environ)
-        return split.graph, split.describe()
+        return split.graph, lines + split.describe()
     if args.without or args.wall_clock:
         hil = hardware_in_the_loop(graph, args.without)
-        return hil.graph, hil.describe()
-    return graph, []
+        return hil.graph, lines + hil.describe()
+    return graph, lines

@@ -20,7 +20,28 @@ from tbm_rig_ros.nodes.runtime import stamp_to_ns
 from tbm_rig_ros.plc import Mode, Program
 from tbm_rig_ros.plc.logic import PROBE_NOT_CONNECTED
 
-__all__ = ["Conductor", "ConductorError"]
+__all__ = ["Conductor", "ConductorError", "call_service", "spin_until"]
+
+
+def spin_until(executor, condition: Callable[[], bool], timeout_s: float, what: str,
+               alive: Callable[[], None] = lambda: None) -> None:
+    """Spin `executor` until `condition()`; `ConductorError` naming `what` after `timeout_s`.
+    `alive()` is called each turn (it raises if the graph died)."""
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        alive()
+        if time.monotonic() > deadline:
+            raise ConductorError(f"timed out after {timeout_s:g} s waiting for {what}")
+        executor.spin_once(timeout_sec=0.05)
+
+
+def call_service(executor, client, request, timeout_s: float = 30.0,
+                 alive: Callable[[], None] = lambda: None):
+    """The reply of `client` to `request`, waiting for the service and the reply."""
+    spin_until(executor, client.service_is_ready, timeout_s, f"service {client.srv_name}", alive)
+    future = client.call_async(request)
+    spin_until(executor, future.done, timeout_s, f"reply from {client.srv_name}", alive)
+    return future.result()
 
 
 class Conductor:
@@ -67,18 +88,10 @@ class Conductor:
 
     # --- waiting ----------------------------------------------------------------------------
     def wait_for(self, condition: Callable[[], bool], timeout_s: float, what: str) -> None:
-        deadline = time.monotonic() + timeout_s
-        while not condition():
-            self.alive()
-            if time.monotonic() > deadline:
-                raise ConductorError(f"timed out after {timeout_s:g} s waiting for {what}")
-            self.executor.spin_once(timeout_sec=0.05)
+        spin_until(self.executor, condition, timeout_s, what, self.alive)
 
     def call(self, client, request, timeout_s: float = 30.0):
-        self.wait_for(client.service_is_ready, timeout_s, f"service {client.srv_name}")
-        future = client.call_async(request)
-        self.wait_for(future.done, timeout_s, f"reply from {client.srv_name}")
-        return future.result()
+        return call_service(self.executor, client, request, timeout_s, self.alive)
 
     def wait_until_wired(self, recorded: list[str], timeout_s: float) -> None:
         """Services up, and in two consecutive recorder reports every recorded topic has a

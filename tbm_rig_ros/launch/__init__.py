@@ -14,6 +14,7 @@ processes.
 | ``run``        | ``run_graph``: foreground run with SIGINT/SIGTERM handling        |
 | ``hil``        | wall-clock graph with real devices in place of left-out nodes     |
 | ``split``      | part of the graph on this host, the rest on others (``--only``)    |
+| ``rigs``       | N rigs in one graph, one ROS namespace each (``--rigs N``)         |
 | ``errors``     | ``LaunchError`` and its subclasses ``GraphError``, ``NodeStartError`` |
 
 Command line: ``python -m tbm_rig_ros.launch graph.yaml [--without NODE ... | --only NODE,...]``.
@@ -24,6 +25,7 @@ from .graph import GraphSpec, NodeSpec, load_graph, parse_graph
 from .hil import HardwareInTheLoop, hardware_in_the_loop, wall_clock
 from .launcher import Launcher, Phase
 from .rcl_syntax import format_parameter_value
+from .rigs import many_rigs
 from .run import run_graph
 from .split import SplitGraph, split_graph
 
@@ -40,6 +42,7 @@ __all__ = [
     "format_parameter_value",
     "hardware_in_the_loop",
     "load_graph",
+    "many_rigs",
     "node_command",
     "parse_graph",
     "run_graph",

@@ -8,7 +8,7 @@ dataclasses; nothing here starts a process (``command.node_command`` turns a nod
     domain_id: 7                          # every node's ROS_DOMAIN_ID (default: inherited)
     env: {RCUTILS_LOGGING_USE_STDOUT: "1"}  # added to every node's environment
     nodes:
-      - name: plc                         # ROS node name, also the output prefix
+      - name: plc                         # ROS node name; with the namespace, the node's label
         module: tbm_rig_ros.nodes.plc     # run as `python -m module`, or:
         # executable: [tbm-rig-plc]       #   an argv list
         parameters: {thrust_setpoint_n: 5000.0}
@@ -72,6 +72,14 @@ class NodeSpec:
             object.__setattr__(self, "namespace", "/" + self.namespace)
         _validate_node(self)
 
+    @property
+    def label(self) -> str:
+        """What the graph and the launcher call the node: its name, or, in a namespace, the
+        namespace and name without the leading '/' (``cutter_01/plc`` for the node
+        ``/cutter_01/plc``), so that N rigs may each hold a ``plc``. It is the output prefix
+        and the name ``--only``/``--without`` take."""
+        return self.name if not self.namespace else f"{self.namespace[1:]}/{self.name}"
+
 
 @dataclass(frozen=True)
 class GraphSpec:
@@ -93,12 +101,13 @@ class GraphSpec:
 
     @property
     def node_names(self) -> tuple[str, ...]:
-        return tuple(node.name for node in self.nodes)
+        """The nodes' labels (`NodeSpec.label`): their names, namespaced where they have one."""
+        return tuple(node.label for node in self.nodes)
 
     def node(self, name: str) -> NodeSpec:
-        """The node called ``name``; ``GraphError`` listing the valid names otherwise."""
+        """The node labelled ``name``; ``GraphError`` listing the valid labels otherwise."""
         for node in self.nodes:
-            if node.name == name:
+            if node.label == name:
                 return node
         raise GraphError(f"graph {self.name!r} has no node {name!r}; nodes: {self._listing()}")
 
@@ -107,7 +116,7 @@ class GraphSpec:
         removed = {names} if isinstance(names, str) else set(names)
         for name in sorted(removed):
             self.node(name)
-        kept = tuple(node for node in self.nodes if node.name not in removed)
+        kept = tuple(node for node in self.nodes if node.label not in removed)
         return dataclasses.replace(self, nodes=kept)
 
     def only(self, names: str | Iterable[str]) -> GraphSpec:
@@ -120,7 +129,7 @@ class GraphSpec:
         if unknown:
             which = ("node " if len(unknown) == 1 else "nodes ") + ", ".join(map(repr, unknown))
             raise GraphError(f"graph {self.name!r} has no {which}; nodes: {self._listing()}")
-        return dataclasses.replace(self, nodes=tuple(n for n in self.nodes if n.name in kept))
+        return dataclasses.replace(self, nodes=tuple(n for n in self.nodes if n.label in kept))
 
     def with_parameters(self, node_name: str, parameters: Mapping[str, Any]) -> GraphSpec:
         """A copy in which ``node_name`` has ``parameters`` set on top of its own."""
@@ -315,9 +324,10 @@ def _validate_graph(graph: GraphSpec) -> None:
     for node in graph.nodes:
         if not isinstance(node, NodeSpec):
             raise GraphError(f"graph {graph.name!r}: field 'nodes': {node!r} is not a NodeSpec")
-        if node.name in seen:
-            raise GraphError(f"graph {graph.name!r}: duplicate node name {node.name!r}")
-        seen.add(node.name)
+        if node.label in seen:
+            raise GraphError(f"graph {graph.name!r}: duplicate node {node.label!r} (a name may "
+                             "repeat only in different namespaces)")
+        seen.add(node.label)
     _validate_parameters(f"graph {graph.name!r}", graph.parameters)
     _validate_env(f"graph {graph.name!r}", graph.env)
     _validate_domain(graph)

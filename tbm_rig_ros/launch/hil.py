@@ -49,9 +49,9 @@ class HardwareInTheLoop:
     def _headline(self) -> str:
         if not self.left_out:
             return "wall-clock mode: no node left out; graph paced to the wall clock"
-        names = ", ".join(node.name for node in self.left_out)
+        names = ", ".join(node.label for node in self.left_out)
         duties = [f"{type_name} on {topic}" for topic, type_name in self.device_topics()]
-        duties += [f"what node {node.name!r} published (its module has no HIL contract)"
+        duties += [f"what node {node.label!r} published (its module has no HIL contract)"
                    for node in self.left_out if node.module not in contract.ROLES]
         duty = f"a device must publish {' and '.join(duties)}" if duties else "no device topics"
         return f"HIL mode: {names} left out; {duty}; graph paced to the wall clock"
@@ -62,7 +62,7 @@ class HardwareInTheLoop:
             changed = contract.role(node.module).wall_clock_parameters
             if changed:
                 values = ", ".join(f"{k} {format_parameter_value(v)}" for k, v in changed.items())
-                parts.append(f"{node.name}: {values}")
+                parts.append(f"{node.label}: {values}")
         return "; ".join(parts)
 
     def _reader_lines(self) -> list[str]:
@@ -73,7 +73,7 @@ class HardwareInTheLoop:
             for node in self.graph.nodes:
                 for read in contract.role(node.module).reads:
                     if read.port.name(node) == topic:
-                        readers.setdefault(read.meanwhile, []).append(node.name)
+                        readers.setdefault(read.meanwhile, []).append(node.label)
             lines += [f"{', '.join(names)} read{'s' if len(names) == 1 else ''} {type_name} on "
                       f"{topic} from the device ({meanwhile})" for meanwhile, names in readers.items()]
         return lines
@@ -88,11 +88,11 @@ class HardwareInTheLoop:
         lines = []
         for recorder in recorders:
             if _records_everything(recorder):
-                lines.append(f"{recorder.name} records every topic, the device's too")
+                lines.append(f"{recorder.label} records every topic, the device's too")
             elif "topics" in recorder.parameters:
-                lines.append(f"{recorder.name} records {device} from the device")
+                lines.append(f"{recorder.label} records {device} from the device")
             else:
-                lines.append(f"{recorder.name} takes its topics from its params file: check that "
+                lines.append(f"{recorder.label} takes its topics from its params file: check that "
                              f"it records {device}")
         return lines
 
@@ -111,7 +111,7 @@ def hardware_in_the_loop(graph: GraphSpec, without: str | Iterable[str] = ()) ->
     recorders keep recording; ``GraphError`` for a name the graph does not have."""
     names = {without} if isinstance(without, str) else set(without)
     kept = wall_clock(graph.without(names))
-    left_out = tuple(node for node in graph.nodes if node.name in names)
+    left_out = tuple(node for node in graph.nodes if node.label in names)
     setup = HardwareInTheLoop(kept, left_out)
     device = [topic for topic, _ in setup.device_topics()]
     nodes = tuple(_recording(node, device) if contract.role(node.module).records else node

@@ -105,7 +105,7 @@ class Launcher:
         self._sink = PrefixedSink(sys.stdout if sink is None else sink, graph.node_names)
         base = dict(os.environ if env is None else env)
         self._nodes = {
-            spec.name: _Node(spec, node_command(spec, graph.parameters),
+            spec.label: _Node(spec, node_command(spec, graph.parameters),
                              node_env(base, graph, spec, self._sink.colour))
             for spec in graph.nodes
         }
@@ -256,12 +256,12 @@ class Launcher:
             try:
                 self._spawn(node)
             except OSError as exc:
-                return NodeStartError(f"cannot start node {node.spec.name!r} ({node.argv[0]}): {exc}")
+                return NodeStartError(f"cannot start node {node.spec.label!r} ({node.argv[0]}): {exc}")
         return None
 
     def _spawn(self, node: _Node) -> None:
         """Lock held (so the new process's exit is handled only after this returns)."""
-        name = node.spec.name
+        name = node.spec.label
         process = NodeProcess(
             name, node.argv, node.env,
             on_line=partial(self._on_line, node), on_exit=partial(self._on_exit, node),
@@ -273,10 +273,10 @@ class Launcher:
 
     def _on_line(self, node: _Node, line: str) -> None:
         node.tail.append(line)
-        self._sink.write(node.spec.name, line)
+        self._sink.write(node.spec.label, line)
 
     def _on_exit(self, node: _Node, _process: NodeProcess, returncode: int) -> None:
-        name, spec = node.spec.name, node.spec
+        name, spec = node.spec.label, node.spec
         with self._cond:
             node.running, node.returncode = False, returncode
             self._cond.notify_all()
@@ -309,7 +309,7 @@ class Launcher:
                 try:
                     self._spawn(node)
                 except OSError as exc:
-                    self._say(f"cannot respawn node {node.spec.name!r}: {exc}")
+                    self._say(f"cannot respawn node {node.spec.label!r}: {exc}")
             self._cond.notify_all()
 
     def _cancel_respawn(self, node: _Node) -> None:
@@ -365,7 +365,7 @@ class Launcher:
                 stage = self._stages[level]
                 self._signal(nodes, level)
                 self._wait_for(partial(_stage_over, nodes, requested, level), stage.grace_s)
-                alive = ", ".join(repr(n.spec.name) for n in nodes if n.running)
+                alive = ", ".join(repr(n.spec.label) for n in nodes if n.running)
                 if not alive:
                     return
                 if level == last:

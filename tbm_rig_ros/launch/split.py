@@ -48,7 +48,7 @@ class SplitGraph:
 
     @property
     def elsewhere(self) -> tuple[NodeSpec, ...]:
-        return tuple(node for node in self.whole.nodes if node.name not in self.graph.node_names)
+        return tuple(node for node in self.whole.nodes if node.label not in self.graph.node_names)
 
     def describe(self) -> list[str]:
         """Lines for the operator: what runs here and elsewhere, domain, discovery, clock."""
@@ -58,7 +58,7 @@ class SplitGraph:
 
     def _headline(self) -> str:
         here = ", ".join(self.graph.node_names)
-        there = ", ".join(node.name for node in self.elsewhere) or "(none)"
+        there = ", ".join(node.label for node in self.elsewhere) or "(none)"
         return f"split graph: {here} here; {there} on other hosts (`tbm-rig up --only ...` there)"
 
     def _setting(self, name: str) -> str:
@@ -85,7 +85,7 @@ class SplitGraph:
         if not _sim_time(self.whole):
             return "wall clock on every node (start every host with --wall-clock); host clocks " \
                    "must agree (NTP/PTP): stamps are each host's wall-clock time"
-        simulators = [n.name for n in self.whole.nodes if n.module == contract.BEARING_SIM]
+        simulators = [n.label for n in self.whole.nodes if n.module == contract.BEARING_SIM]
         here = [name for name in simulators if name in self.graph.node_names]
         if here:
             return f"sim time: rig time is {', '.join(here)}'s /clock, published here"
@@ -97,7 +97,7 @@ class SplitGraph:
         for node in self.graph.nodes:
             if node.module == contract.BEARING_SIM and _sim_time(self.whole):
                 counts = [f"{node.parameters.get(name, 0)} of {topic}" for name, topic in START_GATE.items()]
-                lines.append(f"{node.name} steps once its readers have matched, wherever they run: "
+                lines.append(f"{node.label} steps once its readers have matched, wherever they run: "
                              + ", ".join(counts))
         return lines
 

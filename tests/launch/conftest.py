@@ -225,3 +225,11 @@ def launcher_process() -> Iterator[Callable[[list[str]], LauncherProcess]]:
     for process in started:
         if process.proc.poll() is None:
             process.kill()
+
+
+@pytest.fixture
+def started(monkeypatch) -> list[GraphSpec]:
+    """The graphs `tbm-rig up` would have started (run_graph replaced)."""
+    graphs: list[GraphSpec] = []
+    monkeypatch.setattr("tbm_rig_ros.launch.run_graph", lambda graph: graphs.append(graph) or 0)
+    return graphs

@@ -112,7 +112,7 @@ def test_empty_yaml_sections_mean_empty() -> None:
         pytest.param(graph_with(module=..., executable=[]), r"node 'plc': field 'executable'",
                      id="exe-empty"),
         pytest.param({"name": "rig", "nodes": [VALID["nodes"][0]] * 2},
-                     r"graph 'rig': duplicate node name 'plc'", id="duplicate"),
+                     r"graph 'rig': duplicate node 'plc'", id="duplicate"),
         pytest.param(graph_with(parameters=[1]), r"node 'plc': field 'parameters': expected a mapping",
                      id="params-list"),
         pytest.param(graph_with(parameters={"gains": {"p": 1}}),

@@ -185,14 +185,6 @@ def test_the_device_contract_line_states_the_contracts_qos() -> None:
 
 # -- tbm-rig up ---------------------------------------------------------------------------------
 
-@pytest.fixture
-def started(monkeypatch) -> list[GraphSpec]:
-    """The graphs `tbm-rig up` would have started (run_graph replaced)."""
-    graphs: list[GraphSpec] = []
-    monkeypatch.setattr("tbm_rig_ros.launch.run_graph", lambda graph: graphs.append(graph) or 0)
-    return graphs
-
-
 @pytest.mark.parametrize("argv", [["--without", "dh5980_x"], ["--wall-clock"]])
 def test_up_runs_hil_on_the_wall_clock_and_says_so(started, capsys, argv: list[str]) -> None:
     assert cli.main(["up", *argv]) == 0

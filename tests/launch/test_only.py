@@ -132,14 +132,6 @@ def test_a_graphs_domain_id_is_the_one_described(rig: GraphSpec) -> None:
 
 # -- tbm-rig up --only ---------------------------------------------------------------------------
 
-@pytest.fixture
-def started(monkeypatch) -> list[GraphSpec]:
-    """The graphs `tbm-rig up` would have started (run_graph replaced)."""
-    graphs: list[GraphSpec] = []
-    monkeypatch.setattr("tbm_rig_ros.launch.run_graph", lambda graph: graphs.append(graph) or 0)
-    return graphs
-
-
 @pytest.mark.parametrize("argv", [["--only", "plc,bearing_sim"], ["--only", "plc", "--only", "bearing_sim"],
                                   ["--only", " plc , bearing_sim "]])
 def test_up_only_starts_the_named_nodes_in_sim_time(started, capsys, argv: list[str]) -> None:
