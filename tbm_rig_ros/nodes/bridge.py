@@ -36,7 +36,10 @@ from tbm_rig_ros.transport import bridge as rules
 from tbm_rig_ros.transport.selection import subscription_qos
 
 RIG_TOPICS = tuple(topic.name for topic in contract.TOPICS.values())
-"""What the bridge serves when `topics` is empty: every topic of the contract, ``{name}`` any node."""
+RIG_TOPICS += tuple("/{name}" + t for t in RIG_TOPICS if t.startswith(contract.RIG_ROOT))
+"""What the bridge serves when `topics` is empty: every topic of the contract, ``{name}`` any node,
+for the rig at the root and for every rig in a namespace of one segment (``tbm-rig up --rigs N``:
+``/cutter_07/rig/plc/state``)."""
 
 
 def _check_topics(topics: list[str]) -> None:

@@ -111,3 +111,15 @@ def test_up_refuses_a_rig_count_out_of_range(started, capsys, argv) -> None:
 
     assert started == []
     assert f"rigs={int(argv[1])} refused: allowed an integer in 1–999" in capsys.readouterr().err
+
+
+def test_the_bridge_serves_every_rigs_topics_by_default() -> None:
+    from tbm_rig_ros.nodes.bridge import RIG_TOPICS
+    from tbm_rig_ros.transport.bridge import TopicFilter
+    served = TopicFilter.of([""], RIG_TOPICS)
+
+    for topic in ("/rig/plc/state", "/cutter_07/rig/plc/state", "/cutter_123/rig/sensors/dh5980_x/accel",
+                  "/cutter_01/rig/sensors/thermo_body/temperature", "/clock", "/diagnostics"):
+        assert served.selected(topic), topic
+    for topic in ("/cutter_01/clock", "/a/b/rig/plc/state", "/rosout"):
+        assert not served.selected(topic), topic
