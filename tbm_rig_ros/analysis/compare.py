@@ -20,7 +20,7 @@ import tbm_rig_ros.analysis.replay as rp
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.holds import Hold, find_holds
 from tbm_rig_ros.analysis.recorded import RecordedRun, load_run
-from tbm_rig_ros.analysis.spectra import peak, rms
+from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET, MemoryBudget, Moments, moments
 from tbm_rig_ros.model import OperatingPoint, SteadyPrediction, predict_steady
 from tbm_rig_ros.model.profile_file import ProfileFile
 
@@ -55,12 +55,16 @@ class Analysis:
     steady: SteadyPrediction      # the model's steady state at the operating point (no run needed)
 
 
-def analyse_bag(path: Path, profile_file: ProfileFile | None = None, rig: str | None = None) -> Analysis:
-    """`rig`: the namespace of the rig to analyse in a bag of several (`recorded.rig_namespaces`)."""
-    return analyse_run(load_run(path, rig), profile_file)
+def analyse_bag(path: Path, profile_file: ProfileFile | None = None, rig: str | None = None,
+                budget: MemoryBudget = DEFAULT_BUDGET) -> Analysis:
+    """`rig`: the namespace of the rig to analyse in a bag of several (`recorded.rig_namespaces`).
+    Memory stays within `budget` whatever the bag's length: one pass keeps the accelerometer
+    samples on disk, the window is read back in chunks and the replay keeps running statistics."""
+    return analyse_run(load_run(path, rig), profile_file, budget)
 
 
-def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None) -> Analysis:
+def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None,
+                budget: MemoryBudget = DEFAULT_BUDGET) -> Analysis:
     """`profile_file`: replay that file's model instead of the bag's `model_profile`."""
     if run.plc is None or len(run.plc.stamps_ns) < 2:
         raise AnalysisError(f"{run.path}: no /rig/plc/state (PlcState) messages; "
@@ -69,8 +73,9 @@ def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None) -> An
     window = (hold.start_ns + round(SETTLE_S * 1e9), hold.end_ns)
     op = OperatingPoint(hold.radial_load_n, hold.speed_rpm, hold.interference_um)
     params = rp.run_parameters(run, rp.accel_rate_hz(run), profile_file)
-    model = rp.replay(run, params, window[1], dynamics=rp.uses_dynamics(run))
-    rows = _temperature_rows(run, model, window) + _accel_rows(run, model, window) + _count_rows(run)
+    model, predicted = rp.replay_moments(run, params, window, dynamics=rp.uses_dynamics(run))
+    rows = (_temperature_rows(run, model, window) + _accel_rows(run, predicted, window, budget.chunk_samples)
+            + _count_rows(run))
     return Analysis(run, op, window, tuple(rows), predict_steady(op, params, vibration_duration_s=0.0))
 
 
@@ -78,7 +83,8 @@ def longest_hold(run: RecordedRun) -> Hold:
     """The run's longest hold (the first of equals)."""
     holds = find_holds(run.plc)
     if not holds:
-        raise AnalysisError(f"{run.path}: the thrust never held a set-point long enough to compare")
+        stopped = f" (incomplete bag: {run.stopped.describe()})" if run.stopped else ""
+        raise AnalysisError(f"{run.path}: the thrust never held a set-point long enough to compare{stopped}")
     return max(holds, key=lambda h: h.end_ns - h.start_ns)
 
 
@@ -96,18 +102,19 @@ def _temperature_rows(run: RecordedRun, model: rp.ModelReplay, window: tuple[int
     return rows
 
 
-def _accel_rows(run: RecordedRun, model: rp.ModelReplay, window: tuple[int, int]) -> list[Row]:
+def _accel_rows(run: RecordedRun, predicted: dict[str, Moments], window: tuple[int, int],
+                chunk_samples: int) -> list[Row]:
     rows = []
     for topic, acc in run.accel.items():
-        measured = acc.samples_between(*window)
-        if measured.size == 0:
+        measured = moments(acc.chunks_between(*window, chunk_samples))
+        if measured.count == 0:
             raise AnalysisError(f"{topic}: no samples inside the hold window")
-        try:
-            predicted = model.channel_between(acc.mount, *window)
-        except AnalysisError as exc:
-            raise AnalysisError(f"{topic}: {exc}") from None
-        rows.append(Row(f"{topic} RMS", "m/s²", rms(measured), rms(predicted)))
-        rows.append(Row(f"{topic} peak", "m/s²", peak(measured), peak(predicted)))
+        if acc.mount not in predicted:
+            raise AnalysisError(f"{topic}: header.frame_id {acc.mount!r} names no mount point; "
+                                f"expected one of {list(rp.MOUNTS)}")
+        model = predicted[acc.mount]
+        rows.append(Row(f"{topic} RMS", "m/s²", measured.rms, model.rms if model.count else None))
+        rows.append(Row(f"{topic} peak", "m/s²", measured.peak, model.peak if model.count else None))
     return rows
 
 

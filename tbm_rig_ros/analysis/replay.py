@@ -18,12 +18,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
+from scipy import signal
 
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.recorded import RecordedRun
+from tbm_rig_ros.analysis.streaming import Moments
 from tbm_rig_ros.model import OperatingPoint, Profile, RigModel, RigParameters, profile_parameters
+from tbm_rig_ros.model.rig import BlockResult
 from tbm_rig_ros.model.profile_file import ProfileFile, ProfileFileError, profile_file_parameters
 from tbm_rig_ros.model.thermal_displacement import ThermalDisplacementParameters
 from tbm_rig_ros.sensors import Dh5980, Dh5980Config
@@ -126,26 +130,102 @@ def replay(run: RecordedRun, params: RigParameters, until_ns: int, variant: Repl
     """Step the model through the PLC history from its first state to the first stamp ≥ `until_ns`.
 
     The model starts at the first PLC state with every node at the first probe reading, or 20 °C
-    without a probe (the rig starts cold). `ambient_c` None: `OperatingPoint`'s default ambient."""
+    without a probe (the rig starts cold). `ambient_c` None: `OperatingPoint`'s default ambient.
+    The whole vibration is kept (8 bytes per sample and mount): for long windows use
+    `replay_moments`."""
+    seat, disc = [], []
+    stamps, temps = _stepped(run, params, until_ns, variant, vibration, dynamics, ambient_c,
+                             lambda block: (seat.append(block.seat_x_mps2), disc.append(block.disc_y_mps2)))
+    return ModelReplay(variant, stamps, temps, int(run.plc.stamps_ns[0]),
+                       np.concatenate(seat or [np.empty(0)]), np.concatenate(disc or [np.empty(0)]),
+                       params.sample_rate_hz)
+
+
+def replay_moments(run: RecordedRun, params: RigParameters, window_ns: tuple[int, int],
+                   dynamics: bool = False) -> tuple[ModelReplay, dict[str, Moments]]:
+    """`replay` up to the window's end keeping no vibration: each mount's in-band signal (the
+    DH5980 band filter run block by block, its state carried: the same samples as `dh5980_band` of
+    the whole channel) is reduced to the running peak and RMS of its samples inside `window_ns`
+    — what `ModelReplay.channel_between` over the window would give, in constant memory."""
+    fs = params.sample_rate_hz
+    start_ns = int(run.plc.stamps_ns[0])
+    bands = {m: BandFilter(fs) for m in MOUNTS}
+    found = {m: Moments() for m in MOUNTS}
+
+    def take(block: BlockResult) -> None:
+        k = block.first_sample_index + np.arange(block.seat_x_mps2.size)
+        t_ns = start_ns + (k * 1e9 / fs).astype(np.int64)
+        inside = (t_ns >= window_ns[0]) & (t_ns < window_ns[1])
+        for mount, channel in (("seat_x", block.seat_x_mps2), ("disc_y", block.disc_y_mps2)):
+            band = bands[mount](channel)
+            found[mount] = found[mount].add(band if inside.all() else band[inside])
+
+    stamps, temps = _stepped(run, params, window_ns[1], AS_RECORDED, True, dynamics, None, take)
+    empty = np.empty(0)
+    return ModelReplay(AS_RECORDED, stamps, temps, start_ns, empty, empty, fs), found
+
+
+class BandFilter:
+    """`dh5980_band` block by block, its state carried: the DH5980's band filter (`Dh5980Config`'s
+    corners and orders) at the model's rate; with no gain error, no noise and no decimation the
+    sensor's output is this filter's (`Dh5980.measure` adds a zero-RMS noise draw, skipped here)."""
+
+    def __init__(self, rate_hz: float) -> None:
+        config = Dh5980Config(source_rate_hz=rate_hz, sample_rate_hz=rate_hz, gain_error_limit=0.0,
+                              noise_rms_mps2=0.0)
+        self._sos = np.vstack([
+            signal.butter(config.highpass_order, config.highpass_corner_hz, "highpass", fs=rate_hz, output="sos"),
+            signal.butter(config.lowpass_order, config.lowpass_corner_hz, "lowpass", fs=rate_hz, output="sos")])
+        self._zi = np.zeros((self._sos.shape[0], 2))
+
+    def __call__(self, true_mps2: np.ndarray) -> np.ndarray:
+        if true_mps2.size == 0:
+            return np.empty(0)
+        out, self._zi = signal.sosfilt(self._sos, np.asarray(true_mps2, dtype=float), zi=self._zi)
+        return out
+
+
+BLOCK_SAMPLES = 1 << 13
+"""Vibration samples per block of model steps (`RigModel.steps`): 64 kB per mount and temporary, which stays in the cache (measured: 2^13 samples ran ~1.5x faster per step than 2^16)."""
+BLOCK_MAX_STEPS = 1024
+"""Steps per block at most (thermal-only replays, steps without samples)."""
+
+
+def _stepped(run: RecordedRun, params: RigParameters, until_ns: int, variant: ReplayVariant, vibration: bool,
+             dynamics: bool, ambient_c: float | None,
+             take: Callable[[BlockResult], object]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The replay's loop: (stamps at the end of each step, node temperatures); `take(block)` is
+    given each block of steps' `BlockResult` (its vibration) as it comes."""
     stamps, v = run.plc.stamps_ns, run.plc.values
     model = RigModel(variant_parameters(params, variant), initial_temperature_c=_initial_c(run),
                      dynamics=dynamics, vibration=vibration)
     last = min(int(np.searchsorted(stamps, until_ns, side="left")), stamps.size - 1)
     temps = {n: np.empty(last) for n in NODES}
     ambient = {} if ambient_c is None else {"ambient_temperature_c": float(ambient_c)}
-    seat, disc = [], []
-    for i in range(last):
-        interference = v["interference_um"][i] if variant.interference_um is None else variant.interference_um
-        op = OperatingPoint(float(v["thrust_n"][i]), float(v["speed_rpm"][i]), float(interference), **ambient)
-        result = model.step(op, (int(stamps[i + 1]) - int(stamps[i])) / 1e9)
-        snap = result.snapshot
+    interference = v["interference_um"] if variant.interference_um is None else np.full(stamps.size,
+                                                                                         variant.interference_um)
+    durations_s = np.diff(stamps[:last + 1]) / 1e9
+    for lo, hi in _blocks(durations_s, params.sample_rate_hz if vibration else 0.0):
+        ops = [OperatingPoint(float(v["thrust_n"][i]), float(v["speed_rpm"][i]), float(interference[i]), **ambient)
+               for i in range(lo, hi)]
+        block = model.steps(ops, durations_s[lo:hi].tolist())
         for n in NODES:
-            temps[n][i] = getattr(snap, f"{n}_temperature_c")
-        seat.append(result.seat_x_mps2)
-        disc.append(result.disc_y_mps2)
-    return ModelReplay(variant, stamps[1:last + 1].copy(), temps, int(stamps[0]),
-                       np.concatenate(seat or [np.empty(0)]), np.concatenate(disc or [np.empty(0)]),
-                       params.sample_rate_hz)
+            temps[n][lo:hi] = [getattr(snap, f"{n}_temperature_c") for snap in block.snapshots]
+        take(block)
+    return stamps[1:last + 1].copy(), temps
+
+
+def _blocks(durations_s: np.ndarray, sample_rate_hz: float) -> list[tuple[int, int]]:
+    """[lo, hi) step ranges of about `BLOCK_SAMPLES` samples (at most `BLOCK_MAX_STEPS` steps)."""
+    out, lo, samples = [], 0, 0.0
+    for i, d in enumerate((durations_s * sample_rate_hz).tolist()):
+        samples += d
+        if samples >= BLOCK_SAMPLES or i + 1 - lo >= BLOCK_MAX_STEPS:
+            out.append((lo, i + 1))
+            lo, samples = i + 1, 0.0
+    if lo < durations_s.size:
+        out.append((lo, durations_s.size))
+    return out
 
 
 def _initial_c(run: RecordedRun) -> float:

@@ -27,11 +27,22 @@ def register(sub) -> argparse.ArgumentParser:
     ana.add_argument("--model-seeds", type=int, default=8,
                      help="paper report: chipping seeds of the model's own Fig. 12/13 section (0 leaves it out; "
                           "default 8, about 20 s on two cores)")
+    ana.add_argument("--memory-mb", type=int, default=1024,
+                     help="resident memory the analysis may use, MiB (default 1024; 256-1048576): bounds the "
+                          "chunks signals are read and filtered in, whatever the bag's length; the paper report "
+                          "shares it between the processes that read several bags")
     ana.set_defaults(func=run)
     return ana
 
 
 def run(args) -> int:
+    from tbm_rig_ros.analysis import AnalysisError
+    from tbm_rig_ros.analysis.streaming import MemoryBudget
+    try:
+        budget = MemoryBudget(args.memory_mb)
+    except AnalysisError as exc:
+        print(f"tbm-rig analyse: --memory-mb {args.memory_mb} refused: {exc}", file=sys.stderr)
+        return 2
     if len(args.bag) > 1 or args.report:
         if args.profile_file is not None:
             print("tbm-rig analyse: --profile-file applies to the one-bag table; the paper report replays "
@@ -41,20 +52,22 @@ def run(args) -> int:
             print(f"tbm-rig analyse: --model-seeds {args.model_seeds} refused: 0 (leave the section out) or >= 2",
                   file=sys.stderr)
             return 2
-        return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds)
-    return single_bag(args.bag[0], args.out, args.profile_file, args.rig)
+        return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds, budget)
+    return single_bag(args.bag[0], args.out, args.profile_file, args.rig, budget)
 
 
-def paper_report(bags: list[Path], out: Path, model_seeds: int = 8) -> int:
+def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None) -> int:
     """Build the paper report from ``bags`` into ``out``; print its rows with a published number.
-    ``model_seeds``: chipping seeds of the model-dynamics section (0: none)."""
+    ``model_seeds``: chipping seeds of the model-dynamics section (0: none). ``budget``: the
+    ``MemoryBudget`` of ``--memory-mb`` (default 1024 MiB); several bags are read on both cores."""
     from tbm_rig_ros.analysis import AnalysisError
+    from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET
     from tbm_rig_ros.paper.report import ModelDynamicsOptions, build_paper_report
     from tbm_rig_ros.paper.rows import rows_text
     options = ModelDynamicsOptions(seeds=tuple(range(model_seeds))) if model_seeds else None
     try:
         report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True),
-                                    model_dynamics=options)
+                                    model_dynamics=options, budget=budget or DEFAULT_BUDGET)
     except AnalysisError as exc:
         print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
         return 1
@@ -68,7 +81,8 @@ def paper_report(bags: list[Path], out: Path, model_seeds: int = 8) -> int:
     return 0
 
 
-def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, rig: str | None = None) -> int:
+def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, rig: str | None = None,
+               budget=None) -> int:
     """Print one bag's measured-vs-model table; also write it under ``out`` if given.
     ``profile_file``: the model of that file instead of the bag's ``model_profile``. A bag of
     several rigs: the table of ``rig``, or of each rig in turn (written under ``out/<rig>``)."""
@@ -85,19 +99,21 @@ def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, ri
         print(f"[analyse] model: profile file {profile_file} ({loaded.base.value} profile with "
               f"{', '.join(loaded.values())} set; {loaded.provenance})")
     if len(rigs) <= 1:
-        return _one_rig(bag, out, loaded, rig)
+        return _one_rig(bag, out, loaded, rig, budget)
     codes = []
     for name in rigs:
         print(f"[analyse] rig {name} ({rigs.index(name) + 1} of {len(rigs)})")
-        codes.append(_one_rig(bag, None if out is None else out / name.strip("/").replace("/", "_"), loaded, name))
+        codes.append(_one_rig(bag, None if out is None else out / name.strip("/").replace("/", "_"), loaded, name,
+                              budget))
     return max(codes)
 
 
-def _one_rig(bag: Path, out: Path | None, loaded, rig: str | None) -> int:
+def _one_rig(bag: Path, out: Path | None, loaded, rig: str | None, budget=None) -> int:
     """One rig's table printed (and written under ``out``); 1 with one error line if it fails."""
     from tbm_rig_ros.analysis import AnalysisError, analyse_bag, analysis_text, write_analysis
+    from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET
     try:
-        analysis = analyse_bag(bag, loaded, rig)
+        analysis = analyse_bag(bag, loaded, rig, budget or DEFAULT_BUDGET)
     except AnalysisError as exc:
         print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
         return 1

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 from scipy.signal import lfilter
@@ -151,33 +152,63 @@ class ExcitationGenerator:
         start, end = self._bounds_m[i], self._bounds_m[i + 1]
         return self._drops[i] * ((distance_m - start) / (end - start) - 0.5)
 
-    def _crushing(self, n: int, speed_m_per_s: float) -> np.ndarray:
-        corner_hz = speed_m_per_s / self._params.crush_correlation_length_m
-        pole = math.exp(-2.0 * math.pi * corner_hz / self._fs)
-        gain = math.sqrt(max(1.0 - pole * pole, 0.0))
-        white = self._crush_rng.standard_normal(n)
-        out, _ = lfilter([gain], [1.0, -pole], white, zi=[pole * self._crush_last])
-        self._crush_last = float(out[-1])
+    def _crushing(self, counts: np.ndarray, speeds_m_per_s: list[float]) -> np.ndarray:
+        """AR(1) noise of consecutive segments; one filter call per run of equal speed (the state
+        carried between segments is pole * last output, as the filter's own)."""
+        white = self._crush_rng.standard_normal(int(counts.sum()))
+        out = np.empty_like(white)
+        at, i = 0, 0
+        while i < len(speeds_m_per_s):
+            j = i + 1
+            while j < len(speeds_m_per_s) and speeds_m_per_s[j] == speeds_m_per_s[i]:
+                j += 1
+            n = int(counts[i:j].sum())
+            corner_hz = speeds_m_per_s[i] / self._params.crush_correlation_length_m
+            pole = math.exp(-2.0 * math.pi * corner_hz / self._fs)
+            gain = math.sqrt(max(1.0 - pole * pole, 0.0))
+            out[at:at + n], _ = lfilter([gain], [1.0, -pole], white[at:at + n], zi=[pole * self._crush_last])
+            self._crush_last = float(out[at + n - 1])
+            at, i = at + n, j
         return out
 
-    def _varying_compliance(self, times_s: np.ndarray, inputs: ExcitationInput) -> np.ndarray:
-        if inputs.vc_displacement_amplitude_m == 0.0:
-            return np.zeros_like(times_s)
+    def _varying_compliance(self, times_s: np.ndarray, counts: np.ndarray, refs: np.ndarray,
+                            amplitudes_m: np.ndarray) -> np.ndarray:
+        """refs: per segment (reference time, reference cage angle, cage rate)."""
+        out = np.zeros_like(times_s)
+        on = np.repeat(amplitudes_m != 0.0, counts)
+        if not on.any():
+            return out
         z = self._geometry.roller_count
-        cage = self._ref_cage_rad + self._cage_rad_per_s * (times_s - self._ref_time_s)
-        omega_vc = z * self._cage_rad_per_s
-        amplitude = self._params.hub_mass_kg * inputs.vc_displacement_amplitude_m * omega_vc * omega_vc
-        return amplitude * np.cos(z * cage)
+        omega_vc = z * refs[:, 2]
+        amplitude = self._params.hub_mass_kg * amplitudes_m * omega_vc * omega_vc
+        ref_t, ref_cage, rate = (np.repeat(refs[:, c], counts)[on] for c in range(3))
+        cage = ref_cage + rate * (times_s[on] - ref_t)
+        out[on] = np.repeat(amplitude, counts)[on] * np.cos(z * cage)
+        return out
 
     def force_n(self, first_sample: int, count: int, inputs: ExcitationInput) -> np.ndarray:
         """Dynamic force at samples first_sample .. first_sample + count - 1 (N)."""
-        if count == 0:
+        return self.forces_n([(first_sample, count, inputs)])
+
+    def forces_n(self, segments: Sequence[tuple[int, int, ExcitationInput]]) -> np.ndarray:
+        """``force_n`` of consecutive segments (first_sample, count, inputs), concatenated: the same
+        samples as one call per segment, computed for all at once."""
+        segments = [s for s in segments if s[1] > 0]
+        if not segments:
             return np.zeros(0)
-        times_s = np.arange(first_sample, first_sample + count) / self._fs
-        self._retime(first_sample / self._fs, inputs)
-        distance_m = self._ref_distance_m + self._speed_m_per_s * (times_s - self._ref_time_s)
-        chips = inputs.normal_force_n * self._sawtooth(distance_m)
+        counts = np.array([s[1] for s in segments], dtype=np.int64)
+        times_s = np.concatenate([np.arange(first, first + count) for first, count, _ in segments]) / self._fs
+        refs = np.empty((len(segments), 5))    # ref time, ref distance, speed, ref cage, cage rate
+        for row, (first, _, inputs) in zip(refs, segments):
+            self._retime(first / self._fs, inputs)
+            row[:] = (self._ref_time_s, self._ref_distance_m, self._speed_m_per_s, self._ref_cage_rad,
+                      self._cage_rad_per_s)
+        ref_t, ref_d, speed = (np.repeat(refs[:, c], counts) for c in range(3))
+        distance_m = ref_d + speed * (times_s - ref_t)
+        normal = np.array([s[2].normal_force_n for s in segments])
+        chips = np.repeat(normal, counts) * self._sawtooth(distance_m)
         smooth, self._smooth_state = lfilter(self._smooth_b, self._smooth_a, chips, zi=self._smooth_state)
-        crush = inputs.normal_force_n * self._params.crush_rms_fraction * self._crushing(
-            count, inputs.rolling_speed_m_per_s)
-        return smooth + crush + self._varying_compliance(times_s, inputs)
+        crush = np.repeat(normal * self._params.crush_rms_fraction, counts) * self._crushing(
+            counts, [s[2].rolling_speed_m_per_s for s in segments])
+        amplitudes = np.array([s[2].vc_displacement_amplitude_m for s in segments])
+        return smooth + crush + self._varying_compliance(times_s, counts, refs[:, [0, 3, 4]], amplitudes)

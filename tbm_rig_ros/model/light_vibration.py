@@ -11,6 +11,8 @@ and the structure starts at rest in its static deflection under the first sample
 
 from __future__ import annotations
 
+from typing import NamedTuple, Sequence
+
 import numpy as np
 
 from .csm import csm_rolling_coefficient, rock_tangent
@@ -19,7 +21,7 @@ from .parameters import OperatingPoint, RigParameters
 from .periodic import PathAngles, blocked_stiffness_n_per_m, path_error_m
 from .vibration import StructureFilter
 
-__all__ = ["LightVibration"]
+__all__ = ["LightSegment", "LightVibration"]
 
 
 class LightVibration:
@@ -34,16 +36,40 @@ class LightVibration:
     def __call__(self, op: OperatingPoint, excitation: ExcitationInput, pair_radial_n_per_m: float,
                  first_sample: int, count: int) -> tuple[np.ndarray, np.ndarray]:
         """Seat X and disc Y (m/s^2) of samples first_sample ... first_sample + count - 1."""
-        force = self._excitation.force_n(first_sample, count, excitation)
-        load, rock = op.radial_load_n, self.params.rock
-        angles = self._angles(op.speed_rpm, count)
-        fx, fy = force, np.zeros_like(force)
-        if load > 0.0 and count > 0:
-            tangent = rock_tangent(rock, load)
-            k_c = blocked_stiffness_n_per_m(tangent.normal_stiffness_n_per_m, pair_radial_n_per_m)
-            blocked = k_c * path_error_m(self.params.periodic, *angles)
-            fx, fy = force + blocked, csm_rolling_coefficient(rock, load) * force + tangent.rolling_slope * blocked
-        if count and self._reference is None:   # the structure starts at rest in its static deflection
+        return self.segments([LightSegment(op, excitation, pair_radial_n_per_m, first_sample, count)])
+
+    def segments(self, segments: Sequence[LightSegment]) -> tuple[np.ndarray, np.ndarray]:
+        """Seat X and disc Y of consecutive segments, concatenated: the same samples as one call per
+        segment, with the filters run once over all of them (the replay of hours of PLC steps)."""
+        counts = np.array([s.sample_count for s in segments], dtype=np.int64)
+        force = self._excitation.forces_n([(s.first_sample, s.sample_count, s.excitation) for s in segments])
+        cutter, head = self._angles.segments([s.op.speed_rpm for s in segments], counts)
+        rock = self.params.rock
+        coefficients = np.zeros((len(segments), 4))  # loaded, k_c, dFroll/dFn of the force, of the blocked force
+        for row, s in zip(coefficients, segments):
+            load = s.op.radial_load_n
+            if load > 0.0 and s.sample_count > 0:
+                tangent = rock_tangent(rock, load)
+                row[:] = (1.0, blocked_stiffness_n_per_m(tangent.normal_stiffness_n_per_m, s.pair_radial_n_per_m),
+                          csm_rolling_coefficient(rock, load), tangent.rolling_slope)
+        loaded = np.repeat(coefficients[:, 0] == 1.0, counts)
+        fx, fy = force.copy(), np.zeros_like(force)
+        if loaded.any():
+            k_c, roll, slope = (np.repeat(coefficients[:, c], counts)[loaded] for c in (1, 2, 3))
+            blocked = k_c * path_error_m(self.params.periodic, cutter[loaded], head[loaded])
+            fx[loaded] = force[loaded] + blocked
+            fy[loaded] = roll * force[loaded] + slope * blocked
+        if force.size and self._reference is None:   # the structure starts at rest in its static deflection
             self._reference = (float(fx[0]), float(fy[0]))
         ref = self._reference or (0.0, 0.0)
         return self._structure(fx - ref[0], fy - ref[1])
+
+
+class LightSegment(NamedTuple):
+    """One step's input to ``LightVibration.segments``."""
+
+    op: OperatingPoint
+    excitation: ExcitationInput
+    pair_radial_n_per_m: float
+    first_sample: int
+    sample_count: int

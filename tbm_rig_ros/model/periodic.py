@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -142,11 +143,21 @@ class PathAngles:
         self._cutter_rad = self._head_rad = 0.0
 
     def __call__(self, speed_rpm: float, count: int) -> tuple[np.ndarray, np.ndarray]:
-        rotation_hz = speed_rpm / 60.0
-        w_cutter, w_head = 2.0 * math.pi * rotation_hz, 2.0 * math.pi * (rotation_hz * self._head_per_cutter)
-        t = np.arange(count) / self._fs
-        cutter, head = self._cutter_rad + w_cutter * t, self._head_rad + w_head * t
-        span = count / self._fs
-        self._cutter_rad = (self._cutter_rad + w_cutter * span) % (2.0 * math.pi)
-        self._head_rad = (self._head_rad + w_head * span) % (2.0 * math.pi)
-        return cutter, head
+        return self.segments([speed_rpm], np.array([count], dtype=np.int64))
+
+    def segments(self, speeds_rpm: Sequence[float], counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The angles of consecutive blocks (``counts[i]`` samples at ``speeds_rpm[i]``), concatenated:
+        the same as one call per block."""
+        starts = np.empty((len(counts), 4))       # cutter and head phase, cutter and head rate
+        for row, speed_rpm, count in zip(starts, speeds_rpm, counts):
+            rotation_hz = speed_rpm / 60.0
+            w_cutter, w_head = 2.0 * math.pi * rotation_hz, 2.0 * math.pi * (rotation_hz * self._head_per_cutter)
+            row[:] = (self._cutter_rad, self._head_rad, w_cutter, w_head)
+            span = int(count) / self._fs
+            self._cutter_rad = (self._cutter_rad + w_cutter * span) % (2.0 * math.pi)
+            self._head_rad = (self._head_rad + w_head * span) % (2.0 * math.pi)
+        total = int(np.sum(counts))
+        offsets = np.repeat(np.cumsum(counts) - counts, counts)
+        t = (np.arange(total) - offsets) / self._fs
+        cutter0, head0, cutter_rate, head_rate = (np.repeat(starts[:, c], counts) for c in range(4))
+        return cutter0 + cutter_rate * t, head0 + head_rate * t

@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
+from typing import Sequence
 
 import numpy as np
 
@@ -23,10 +24,10 @@ from .press_fit import (effective_interference_m, lame_fit, operating_clearance_
 from .heat import heat_by_node, heat_sources
 from .thermal import Node, ThermalNetwork
 from .thermal_displacement import thermal_displacement
-from .light_vibration import LightVibration
+from .light_vibration import LightSegment, LightVibration
 from .parameters import OperatingPoint, RigParameters
 
-__all__ = ["BearingSnapshot", "RigModel", "SteadyPrediction",
+__all__ = ["BearingSnapshot", "BlockResult", "RigModel", "SteadyPrediction",
            "StepResult", "predict_steady", "steady_temperatures_c"]
 
 CLEARANCE_QUANTUM_M = 1e-9
@@ -72,6 +73,18 @@ class StepResult:
     """One step: state at the end of the step and the vibration samples inside it."""
 
     snapshot: BearingSnapshot
+    seat_x_mps2: np.ndarray
+    disc_y_mps2: np.ndarray
+    first_sample_index: int
+    """Global index k of seat_x_mps2[0]; its time is k / sample_rate_hz."""
+    end_time_ns: int
+
+
+@dataclass(frozen=True, eq=False)
+class BlockResult:
+    """Consecutive steps (``RigModel.steps``): the state at the end of each and their samples, concatenated."""
+
+    snapshots: tuple[BearingSnapshot, ...]
     seat_x_mps2: np.ndarray
     disc_y_mps2: np.ndarray
     first_sample_index: int
@@ -263,8 +276,8 @@ class RigModel:
         """First k with k / fs >= time_ns (exact integer arithmetic)."""
         return -((-time_ns * self._rate_num) // self._rate_den)
 
-    def step(self, op: OperatingPoint, duration_s: float) -> StepResult:
-        """Advance by ``duration_s`` (rounded to whole ns) at a constant operating point."""
+    def _advance(self, op: OperatingPoint, duration_s: float) -> tuple[_QuasiStatic, int, int, int]:
+        """Thermal and quasi-static state over one step: (end state, first and end sample index, end ns)."""
         dt_ns = round(require_in_range("duration_s", duration_s, 0.0, 86400.0) * _NS_PER_S)
         start_ns, end_ns = self._time_ns, self._time_ns + dt_ns
         heat_total_w, heat_w = _heat_w(op, self.params, self._roller_loads_n(op))
@@ -273,8 +286,12 @@ class RigModel:
                                                       op.ambient_temperature_c, dt_ns)
         state = _quasi_static(op, self.params, self._temperatures_c, heat_total_w)
         self._last_loads = (op, state.roller_contact_loads_n)
-        first, last = self._sample_index(start_ns), self._sample_index(end_ns)
         self._time_ns = end_ns
+        return state, self._sample_index(start_ns), self._sample_index(end_ns), end_ns
+
+    def step(self, op: OperatingPoint, duration_s: float) -> StepResult:
+        """Advance by ``duration_s`` (rounded to whole ns) at a constant operating point."""
+        state, first, last, end_ns = self._advance(op, duration_s)
         if not self.vibration:
             return StepResult(state.snapshot, _NO_SAMPLES, _NO_SAMPLES, first, end_ns)
         if self._dynamics is not None:
@@ -284,6 +301,31 @@ class RigModel:
         seat, disc = self._light(op, state.excitation, 2.0 * state.snapshot.radial_stiffness_n_per_m, first,
                                  last - first)
         return StepResult(state.snapshot, seat, disc, first, end_ns)
+
+    def steps(self, ops: Sequence[OperatingPoint], durations_s: Sequence[float]) -> BlockResult:
+        """``step`` for each (op, duration) in turn: the same snapshots and samples, the light model's
+        vibration computed once for the whole block (its filters over all the block's samples)."""
+        first_index = self._sample_index(self._time_ns)
+        snapshots, light, seats, discs = [], [], [], []
+        for op, duration_s in zip(ops, durations_s, strict=True):
+            state, first, last, _ = self._advance(op, duration_s)
+            snapshots.append(state.snapshot)
+            if not self.vibration:
+                continue
+            if self._dynamics is not None:
+                seat, disc = self._dynamics.step(op.radial_load_n, op.speed_rpm, op.interference_um,
+                                                 state.snapshot.clearance_um * 1e-6, first, last - first)
+                seats.append(seat)
+                discs.append(disc)
+            else:
+                light.append(LightSegment(op, state.excitation, 2.0 * state.snapshot.radial_stiffness_n_per_m,
+                                          first, last - first))
+        if light:
+            seat, disc = self._light.segments(light)
+            seats.append(seat)
+            discs.append(disc)
+        return BlockResult(tuple(snapshots), np.concatenate(seats) if seats else _NO_SAMPLES,
+                           np.concatenate(discs) if discs else _NO_SAMPLES, first_index, self._time_ns)
 
 
 _NO_SAMPLES = np.empty(0)

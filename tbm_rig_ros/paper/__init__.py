@@ -11,7 +11,9 @@ Submodules import each other directly, never this `__init__`.
 | `errors`           | `PaperError` (an `AnalysisError`)                                        |
 | `rows`             | `PaperRow`: measured, model, paper, errors the paper's way and the usual way |
 | `temperature`, `vibration`, `speed_sweep` | Figs 9/10/15/16, 13/17, 12 from bags              |
-| `report`, `report_files` | `build_paper_report`: several bags → CSV, PNG, one self-contained HTML |
+| `report`, `report_files` | `build_paper_report`: several bags (read on both cores) → CSV, PNG, one self-contained HTML |
+| `hold_results`     | one hold's peak, RMS, orders and figure material within the memory budget (long holds streamed) |
+| `replays`          | the report's model replays in worker processes (long ones reduced to per-hold results) |
 | `verdicts`         | the paper's claims and the written rules that judge each from the rows    |
 | `model_figures`, `model_table` | `tbm-rig model`: Section 2.1, Figs 5–7, 9–11 from the model alone |
 | `dynamics_figures`, `dynamics_table` | `tbm-rig dynamics`: Figs 12 and 13 from the model alone |

@@ -7,13 +7,29 @@ serve, by what it recorded:
 * speed sweep — accelerometers and holds at two or more speeds;
 * vibration test — accelerometers, holds at 5000 N and 20 rpm, in a bag that is not a sweep.
 What no bag could serve is listed in `PaperReport.not_compared`.
+
+Memory (issue 17): every hold's numbers come from `paper.hold_results` within the `MemoryBudget`
+(`tbm-rig analyse --memory-mb`): holds that fit are filtered whole, longer ones streamed (their
+figures and stability on a leading part, said in the figure titles and the findings); a model
+replay whose vibration would not fit is reduced to per-hold results in its worker
+(`paper.replays.StreamedHolds`). Several bags are read and summarised in worker processes on both
+cores (`_summaries`); each worker returns a `BagSummary` without samples (the accelerometer spill
+file cannot cross processes), with the measured per-hold results the sections read.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+import multiprocessing
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
+
+import numpy as np
 
 import tbm_rig_ros.analysis.hold_signals as hs
 import tbm_rig_ros.paper.speed_sweep as stab
@@ -22,9 +38,12 @@ import tbm_rig_ros.paper.vibration as vib
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.holds import Hold, find_holds
 from tbm_rig_ros.analysis.recorded import RecordedRun, load_run
-from tbm_rig_ros.analysis.replay import (AS_RECORDED, WITHOUT_FIT_AND_THERMAL, WITHOUT_INTERFERENCE, accel_rate_hz,
-                                         run_parameters, uses_dynamics)
-from tbm_rig_ros.paper.replays import ReplayFailure, ReplayJob, job, run_replays
+from tbm_rig_ros.analysis.replay import (AS_RECORDED, WITHOUT_FIT_AND_THERMAL, WITHOUT_INTERFERENCE, ModelReplay,
+                                         accel_rate_hz, run_parameters, uses_dynamics)
+from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET, MEMORY_MB_RANGE, MemoryBudget
+from tbm_rig_ros.paper.hold_results import HoldResult, cut_note, of_signal, summarise
+from tbm_rig_ros.paper.replays import (HoldReplay, ReplayFailure, ReplayJob, StreamedHolds, job, run_replays,
+                                       vibration_samples)
 from tbm_rig_ros.paper.plots import Figure
 from tbm_rig_ros.paper.published import PAPER_THERMAL
 from tbm_rig_ros.paper.report_files import write_report
@@ -43,6 +62,7 @@ class ModelDynamicsOptions:
 
 
 REPLAY_WORKERS = 2  # processes for the report's model replays (`paper.replays`)
+BAG_WORKERS = 2     # at most this many processes read and summarise bags (and never more than cores or bags)
 
 
 @dataclass(frozen=True)
@@ -51,6 +71,9 @@ class BagSummary:
     name: str
     holds: tuple[Hold, ...]
     roles: tuple[str, ...]
+    measured: dict[tuple[str, int], HoldResult | None] = field(default_factory=dict)
+    """(accelerometer topic, index in `holds`) → the measured hold's result, for the holds the
+    bag's sections read; `run.accel` keeps each series' blocks but no samples."""
 
     @property
     def duration_s(self) -> float:
@@ -69,7 +92,7 @@ class PaperReport:
     paths: list[Path] = field(default_factory=list)
 
 
-def _load(path: Path) -> BagSummary:
+def _load(path: Path) -> tuple[RecordedRun, str, tuple[Hold, ...]]:
     run = load_run(path)
     if run.plc is None or run.plc.stamps_ns.size < 2:
         raise AnalysisError(f"{path}: no /rig/plc/state (PlcState) messages; the holds and the "
@@ -79,7 +102,91 @@ def _load(path: Path) -> BagSummary:
         raise AnalysisError(f"{path}: the PLC history has no hold (thrust and speed at a non-zero "
                             "set-point for a few seconds); nothing to compare")
     name = Path(path).parent.name if Path(path).name == "bag" else Path(path).name
-    return BagSummary(run, name, holds, _roles(run, holds))
+    return run, name, holds
+
+
+@dataclass(frozen=True)
+class _BagTask:
+    path: Path
+    budget: MemoryBudget
+    bases: tuple[hs.OrderBase, ...]
+
+
+def summarise_bag(path: Path, budget: MemoryBudget = DEFAULT_BUDGET,
+                  bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES) -> BagSummary:
+    """One bag read and summarised in this process, within `budget` (what a worker does)."""
+    return _summarise(_BagTask(Path(path), budget, tuple(bases)))[0]
+
+
+def _summarise(task: _BagTask) -> tuple[BagSummary, float]:
+    """(the bag's summary without samples, seconds): read, holds found, the measured holds of its
+    sections reduced to `HoldResult`s (a worker process's job: all of it picklable)."""
+    began = time.perf_counter()
+    run, name, holds = _load(task.path)
+    roles = _roles(run, holds)
+    wanted = _measured_holds(roles, holds)
+    stability_topic = sweep_topic(run) if "sweep" in roles else None
+    measured = {}
+    for topic, acc in run.accel.items():
+        for i in wanted:
+            load = functools.partial(hs.measured, acc, holds[i])
+            measured[(topic, i)] = summarise(hs.measured_source(acc, holds[i]), load, holds[i].speed_rpm,
+                                             task.bases, task.budget, topic == stability_topic)
+    lean = dataclasses.replace(run, accel={t: _without_samples(a) for t, a in run.accel.items()})
+    return BagSummary(lean, name, holds, roles, measured), time.perf_counter() - began
+
+
+def _without_samples(acc):
+    if hasattr(acc.samples_mps2, "close"):
+        acc.samples_mps2.close()
+    return dataclasses.replace(acc, samples_mps2=np.empty(0, dtype=np.float32))
+
+
+def _measured_holds(roles: tuple[str, ...], holds: tuple[Hold, ...]) -> list[int]:
+    """Indices of the holds the vibration and sweep sections read."""
+    if "sweep" in roles:
+        return list(range(len(holds)))
+    return [i for i, h in enumerate(holds) if vib.is_paper_point(h)] if "vibration" in roles else []
+
+
+def sweep_topic(run: RecordedRun) -> str:
+    """The accelerometer the sweep's stability analysis reads: the seat's (X), else the first."""
+    return next((t for t, a in run.accel.items() if a.mount == "seat_x"), next(iter(run.accel)))
+
+
+def bag_workers(bags: int, budget: MemoryBudget) -> int:
+    """Processes for `bags` bags: ≤ BAG_WORKERS, the cores and the bags, each with a share of the
+    budget no smaller than the smallest budget allowed."""
+    workers = min(BAG_WORKERS, os.cpu_count() or 1, bags)
+    while workers > 1 and budget.memory_mb // workers < MEMORY_MB_RANGE[0]:
+        workers -= 1
+    return max(1, workers)
+
+
+def _summaries(bags: Sequence[Path], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...],
+               say: Progress) -> list[BagSummary]:
+    """Every bag summarised, in the given order; in worker processes when there are several
+    (each with its share of the budget), one progress line per bag as it finishes."""
+    workers = bag_workers(len(bags), budget)
+    share = dataclasses.replace(budget, memory_mb=budget.memory_mb // workers)
+    tasks = [_BagTask(Path(p), share, bases) for p in bags]
+    report = lambda done, task, seconds: say(  # noqa: E731
+        f"bag {done}/{len(bags)} {task.path}: {_bag_mb(task.path):.1f} MB in {seconds:.1f} s")
+    if workers == 1:
+        out = []
+        for done, task in enumerate(tasks, 1):
+            summary, seconds = _summarise(task)
+            report(done, task, seconds)
+            out.append(summary)
+        return out
+    results: dict[int, BagSummary] = {}
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {pool.submit(_summarise, task): k for k, task in enumerate(tasks)}
+        for done, future in enumerate(as_completed(futures), 1):
+            summary, seconds = future.result()
+            results[futures[future]] = summary
+            report(done, tasks[futures[future]], seconds)
+    return [results[k] for k in range(len(tasks))]
 
 
 def _roles(run: RecordedRun, holds: tuple[Hold, ...]) -> tuple[str, ...]:
@@ -97,38 +204,44 @@ def _roles(run: RecordedRun, holds: tuple[Hold, ...]) -> tuple[str, ...]:
 
 def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress | None = None,
                        order_bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES,
-                       model_dynamics: ModelDynamicsOptions | None = None) -> PaperReport:
+                       model_dynamics: ModelDynamicsOptions | None = None,
+                       budget: MemoryBudget = DEFAULT_BUDGET) -> PaperReport:
     """Analyse `bags`, write out_dir/report.html, out_dir/tables/*.csv, out_dir/figures/*.png.
     ``model_dynamics``: also the model's own Fig. 12/13 analysis at the paper's cases (with the
     default options 8 chipping seeds of 20 s per interference: about 20 s on two cores) when a bag
-    has accelerometers; None leaves it out."""
+    has accelerometers; None leaves it out. ``budget``: the resident memory the hold signals and
+    replays may use, whatever the bags' lengths (shared by the worker processes)."""
     say = progress or (lambda _msg: None)
     if not bags:
         raise AnalysisError("no bag given")
-    summaries = []
-    for path in bags:
-        say(f"reading {path}")
-        summaries.append(_load(Path(path)))
+    summaries = _summaries(bags, budget, tuple(order_bases), say)
     report = PaperReport(summaries, order_bases=tuple(order_bases))
+    report.findings += [f"{b.name}: {b.run.stopped.describe()}" for b in summaries if b.run.stopped]
     report.rows += _data_rows(summaries)
-    jobs = _replay_jobs(summaries)
+    jobs = _replay_jobs(summaries, budget, tuple(order_bases))
     say(f"{len(jobs)} model replays in {REPLAY_WORKERS} processes: "
-        + ", ".join(f"{j.key[0]} {j.key[1]} ({j.variant.label})" for j in jobs))
+        + ", ".join(f"{j.key[0]} {j.key[1]} ({j.variant.label}{', per hold' if j.streamed else ''})" for j in jobs))
     replays = run_replays(jobs, REPLAY_WORKERS)
     _temperature(report, [b for b in summaries if "temperature" in b.roles], replays)
-    _vibration(report, [b for b in summaries if "vibration" in b.roles], replays)
-    _sweep(report, [b for b in summaries if "sweep" in b.roles], replays)
+    _vibration(report, [b for b in summaries if "vibration" in b.roles], replays, budget)
+    _sweep(report, [b for b in summaries if "sweep" in b.roles], replays, budget)
     if model_dynamics is not None and any(b.run.accel for b in summaries):
         _model_dynamics(report, next(b for b in summaries if b.run.accel), model_dynamics, say)
     report.paths = write_report(report, Path(out_dir))
     return report
 
 
+def _bag_mb(path: Path) -> float:
+    files = [path] if path.is_file() else list(path.glob("*.mcap"))
+    return sum(f.stat().st_size for f in files) / 1e6
+
+
 Replays = dict  # (bag name, section) → {variant label → ModelReplay | ReplayFailure}
 
 
-def _replay_jobs(bags: list[BagSummary]) -> list[ReplayJob]:
-    """Every replay the three sections will read, longest first (the batch ends sooner)."""
+def _replay_jobs(bags: list[BagSummary], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...]) -> list[ReplayJob]:
+    """Every replay the three sections will read, longest first (the batch ends sooner); those
+    whose vibration does not fit the budget beside the others reduced to per-hold results."""
     jobs = []
     for b in bags:
         if "temperature" in b.roles:
@@ -142,7 +255,28 @@ def _replay_jobs(bags: list[BagSummary]) -> list[ReplayJob]:
                 params = run_parameters(b.run, accel_rate_hz(b.run))
                 jobs += [job((b.name, section), b.run, params, holds[-1].end_ns, v, vibration=True,
                              dynamics=uses_dynamics(b.run)) for v in variants]
+    jobs = _streamed_where_needed(jobs, {b.name: b for b in bags}, budget, bases)
     return sorted(jobs, key=lambda j: -j.run.plc.stamps_ns.size)
+
+
+def _streamed_where_needed(jobs: list[ReplayJob], bags: dict[str, BagSummary], budget: MemoryBudget,
+                           bases: tuple[hs.OrderBase, ...]) -> list[ReplayJob]:
+    """The whole replays (the report holds them all at once, 32 bytes per sample with the in-band
+    copy) kept while their samples add up to at most `budget.chunk_samples`, shortest first; the
+    rest as `StreamedHolds` jobs, each worker with its share of the budget."""
+    share = dataclasses.replace(budget, memory_mb=max(MEMORY_MB_RANGE[0], budget.memory_mb // REPLAY_WORKERS))
+    kept, out = 0, []
+    for j in sorted(jobs, key=vibration_samples):
+        kept += vibration_samples(j)
+        if kept <= budget.chunk_samples:
+            out.append(j)
+            continue
+        b = bags[j.key[0]]
+        holds = tuple((i, h) for i, h in enumerate(b.holds) if j.key[1] == "sweep" or vib.is_paper_point(h))
+        mounts = tuple(sorted({a.mount for a in b.run.accel.values()}))
+        stability = b.run.accel[sweep_topic(b.run)].mount if j.key[1] == "sweep" else None
+        out.append(dataclasses.replace(j, streamed=StreamedHolds(holds, mounts, stability, bases, share)))
+    return out
 
 
 def _data_rows(bags: list[BagSummary]) -> list[PaperRow]:
@@ -202,12 +336,12 @@ def _accel_replays(report: PaperReport, b: BagSummary, section: str, replays: Re
     return out
 
 
-def _vibration(report: PaperReport, bags: list[BagSummary], replays: Replays) -> None:
+def _vibration(report: PaperReport, bags: list[BagSummary], replays: Replays, budget: MemoryBudget) -> None:
     cases = []
     for b in bags:
-        holds = [h for h in b.holds if vib.is_paper_point(h)]
+        holds = [i for i, h in enumerate(b.holds) if vib.is_paper_point(h)]
         done = _accel_replays(report, b, "vibration", replays)
-        cases += _cases(report, b, holds, done) if done else []
+        cases += _cases(report, b, holds, done, budget) if done else []
     for case in cases:
         report.rows += vib.case_rows(case, report.order_bases)
     worst = vib.max_error_row(report.rows)
@@ -218,20 +352,43 @@ def _vibration(report: PaperReport, bags: list[BagSummary], replays: Replays) ->
                                    "in a bag that is not a speed sweep")
 
 
-def _cases(report: PaperReport, b: BagSummary, holds: list[Hold], replays) -> list[vib.VibrationCase]:
+def _cases(report: PaperReport, b: BagSummary, holds: list[int], replays, budget: MemoryBudget,
+           stability_topic: str | None = None) -> list[vib.VibrationCase]:
+    """The cases of hold indices `holds`: the bag's measured results beside the replays'."""
     cases = []
-    for h in holds:
+    for i in holds:
+        h = b.holds[i]
         for topic, acc in b.run.accel.items():
-            meas = hs.measured(acc, h)
-            model = {k: hs.predicted(r, acc.mount, h) for k, r in replays.items()}
+            meas = b.measured.get((topic, i))
+            model = {k: _model_result(r, acc.mount, i, h, report.order_bases, topic == stability_topic)
+                     for k, r in replays.items()}
             if meas is None or any(m is None for m in model.values()):
                 report.not_compared.append(f"{b.name}: {topic}, hold {h.label}: no samples in the window")
                 continue
             cases.append(vib.VibrationCase(b.name, h, topic, acc.mount, meas, model))
+            _say_if_cut(report, cases[-1], budget)
     return cases
 
 
-def _sweep(report: PaperReport, bags: list[BagSummary], replays: Replays) -> None:
+def _model_result(replay: ModelReplay | HoldReplay, mount: str, index: int, hold: Hold,
+                  bases: tuple[hs.OrderBase, ...], with_stability: bool) -> HoldResult | None:
+    if isinstance(replay, HoldReplay):
+        return replay.results.get((index, mount))
+    signal = hs.predicted(replay, mount, hold)   # a whole replay: its holds fit the budget
+    return None if signal is None else of_signal(signal, hold.speed_rpm, bases, with_stability)
+
+
+def _say_if_cut(report: PaperReport, case: vib.VibrationCase, budget: MemoryBudget) -> None:
+    cut = [r for r in case.results() if r.cut]
+    if cut:
+        report.findings.append(
+            f"{case.bag}: {case.topic}, hold {case.hold.label}: {case.measured.samples / case.measured.sample_rate_hz:.0f} s "
+            f"of signal exceed the memory budget ({budget.memory_mb} MiB): peak, RMS and orders are streamed over the "
+            f"whole hold; its spectrum figure and its phase trajectory, Poincaré section and Lyapunov exponent use "
+            f"the first {min(r.bounded_s for r in cut):.0f} s only")
+
+
+def _sweep(report: PaperReport, bags: list[BagSummary], replays: Replays, budget: MemoryBudget) -> None:
     if not bags:
         report.not_compared.append("speed sweep (Fig. 12): no bag with accelerometers and holds at several speeds")
         return
@@ -239,16 +396,17 @@ def _sweep(report: PaperReport, bags: list[BagSummary], replays: Replays) -> Non
         done = _accel_replays(report, b, "sweep", replays)
         if not done:
             continue
-        topic = next((t for t, a in b.run.accel.items() if a.mount == "seat_x"), next(iter(b.run.accel)))
-        for case in _cases(report, b, list(b.holds), done):
+        topic = sweep_topic(b.run)
+        for case in _cases(report, b, list(range(len(b.holds))), done, budget, stability_topic=topic):
             report.rows += vib.case_rows(case, report.order_bases, section="sweep")
             if case.topic != topic:
                 continue
-            measured = stab.stability_of(case.measured, case.hold.speed_rpm)
-            model = stab.stability_of(case.model[AS_RECORDED.label], case.hold.speed_rpm)
-            report.rows += stab.stability_rows(b.name, case.hold, topic, measured, model)
+            model = case.model[AS_RECORDED.label]
+            measured = case.measured.stability
+            report.rows += stab.stability_rows(b.name, case.hold, topic, measured, model.stability)
             report.rows += stab.deterministic_rows(b.name, case.hold, run_parameters(b.run))
-            report.figures.append(stab.phase_figure(case.hold, topic, case.measured, measured, model))
+            report.figures.append(stab.phase_figure(case.hold, topic, measured, model.stability,
+                                                    cut_note([case.measured, model])))
 
 
 def _model_dynamics(report: PaperReport, b: BagSummary, options: ModelDynamicsOptions, say: Progress) -> None:

@@ -29,6 +29,7 @@ ROSENSTEIN_RATE_HZ = 2000.0
 ROSENSTEIN_S = 4.0
 EMBEDDING_DIM, DELAY_SAMPLES, THEILER_SAMPLES, FIT_SAMPLES = 6, 3, 50, 20
 SKIP_PERIODS = 1                          # the first roller pass: one-sided derivative at the start
+TRAJECTORY_PASSES = 3                     # roller passes of the phase trajectory drawn in the figure
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,7 @@ class Stability:
     lyapunov_per_s: float | None
     section_points: int
     section: np.ndarray          # (n, 2) per roller pass: a, da/dt
+    trajectory: np.ndarray       # (n, 2): a, da/dt over the first TRAJECTORY_PASSES
 
 
 def stability_of(signal: HoldSignal, speed_rpm: float) -> Stability:
@@ -55,7 +57,8 @@ def stability_of(signal: HoldSignal, speed_rpm: float) -> Stability:
                                        point_tol=nonlinear.REL_POINT_TOL).value if len(section) else "—"
     if lyap is None and len(section):
         motion += " (by section only)"
-    return Stability(motion, lyap, count, section)
+    n = min(a.size, int(fs / OrderBase.ROLLER_PASS.frequency_hz(speed_rpm)) * TRAJECTORY_PASSES)
+    return Stability(motion, lyap, count, section, np.column_stack((a[:n], dadt[:n])))
 
 
 def _rosenstein(x: np.ndarray, fs: float) -> float | None:
@@ -112,13 +115,13 @@ def deterministic_rows(bag: str, hold: Hold, rig) -> list[PaperRow]:
     ]
 
 
-def phase_figure(hold: Hold, topic: str, signal: HoldSignal, measured: Stability, model: Stability) -> Figure:
-    a, dadt = nonlinear.phase_trajectory(signal.samples_mps2, signal.sample_rate_hz)
-    n = min(a.size, int(signal.sample_rate_hz / OrderBase.ROLLER_PASS.frequency_hz(hold.speed_rpm)) * 3)
+def phase_figure(hold: Hold, topic: str, measured: Stability, model: Stability, note: str = "") -> Figure:
+    """`note`: appended to the title (e.g. that a long hold was analysed on its leading part)."""
+    a, dadt = measured.trajectory[:, 0], measured.trajectory[:, 1]
     return Figure(f"fig12_phase_{hold.speed_rpm:.0f}rpm",
-                  f"Fig. 12 analogue (measured {topic}), {hold.label}: phase plane (a, da/dt)",
+                  f"Fig. 12 analogue (measured {topic}), {hold.label}: phase plane (a, da/dt){note}",
                   "acceleration (m/s²)", "da/dt (m/s³)",
-                  (Curve("measured trajectory, 3 roller passes", a[:n], dadt[:n], "-"),
+                  (Curve(f"measured trajectory, {TRAJECTORY_PASSES} roller passes", a, dadt, "-"),
                    Curve("measured Poincaré, per roller pass", measured.section[:, 0], measured.section[:, 1], "o"),
                    Curve("model Poincaré, per roller pass", model.section[:, 0], model.section[:, 1], "x")),
                   csv=False)

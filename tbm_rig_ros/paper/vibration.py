@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import tbm_rig_ros.analysis.spectra as spectra
-from tbm_rig_ros.analysis.hold_signals import ORDERS, HoldSignal, OrderBase, orders_of
+from tbm_rig_ros.analysis.hold_signals import ORDERS, OrderBase
 from tbm_rig_ros.analysis.holds import Hold
+from tbm_rig_ros.paper.hold_results import HoldResult, cut_note
 from tbm_rig_ros.paper.published import (PAPER_FIG13_3X_MPS2, PAPER_FIG13_PEAK_MPS2, PAPER_FIG17_3X_EXPERIMENT_MPS2,
                                          PAPER_FIG17_3X_WITH_MPS2, PAPER_FIG17_3X_WITHOUT_MPS2, PAPER_MAX_ERROR_PCT,
                                          PAPER_OPTIMUM_INTERFERENCE_UM, PAPER_VIBRATION_LOAD_N,
@@ -35,8 +35,11 @@ class VibrationCase:
     hold: Hold
     topic: str
     mount: str
-    measured: HoldSignal
-    model: dict[str, HoldSignal]       # replay variant label -> signal
+    measured: HoldResult
+    model: dict[str, HoldResult]       # replay variant label -> result
+
+    def results(self) -> list[HoldResult]:
+        return [self.measured, *self.model.values()]
 
 
 def is_paper_point(hold: Hold) -> bool:
@@ -56,21 +59,19 @@ def case_rows(case: VibrationCase, bases: tuple[OrderBase, ...], section: str = 
                       model_variant=VARIANT_NAMES[label])
         paper = _paper_value(PAPER_FIG13_PEAK_MPS2, case.hold) if with_fit else None
         rows.append(PaperRow(figure="Fig. 13a", quantity=f"{case.topic} peak (filtered)", unit="m/s²",
-                             measured=spectra.peak(case.measured.samples_mps2),
-                             model=spectra.peak(model.samples_mps2), paper=paper,
+                             measured=case.measured.peak, model=model.peak, paper=paper,
                              paper_ref="Fig. 13a, paper's simulation" if paper is not None else "",
                              note=_lost_note(case.measured), **common))
         rows.append(PaperRow(figure="—", quantity=f"{case.topic} RMS (filtered)", unit="m/s²",
-                             measured=spectra.rms(case.measured.samples_mps2),
-                             model=spectra.rms(model.samples_mps2), **common))
+                             measured=case.measured.rms, model=model.rms, **common))
         rows += _order_rows(case, model, label, bases, common)
     return rows
 
 
-def _order_rows(case: VibrationCase, model: HoldSignal, label: str, bases, common) -> list[PaperRow]:
+def _order_rows(case: VibrationCase, model: HoldResult, label: str, bases, common) -> list[PaperRow]:
     rows = []
     for base in bases:
-        meas, pred = orders_of(case.measured, base, case.hold.speed_rpm), orders_of(model, base, case.hold.speed_rpm)
+        meas, pred = case.measured.orders.get(base), model.orders.get(base)
         if meas is None or pred is None:
             continue
         f1 = base.frequency_hz(case.hold.speed_rpm)
@@ -95,7 +96,7 @@ def _order_paper(hold: Hold, label: str, order: int) -> tuple[float | None, str]
     return None, ""
 
 
-def _lost_note(signal: HoldSignal) -> str:
+def _lost_note(signal: HoldResult) -> str:
     return f"{signal.lost_blocks} lost blocks in the window (blocks concatenated)" if signal.lost_blocks else ""
 
 
@@ -126,13 +127,13 @@ def _peak_figure(cases: list[VibrationCase]) -> Figure:
         mine = [c for c in cases if c.topic == topic]
         sensor = topic.split("/")[-2]
         curves.append(Curve(f"measured {sensor}", np.array([c.hold.interference_um for c in mine]),
-                            np.array([spectra.peak(c.measured.samples_mps2) for c in mine]), meas_marker))
+                            np.array([c.measured.peak for c in mine]), meas_marker))
         for label in VARIANT_NAMES:
             with_label = [c for c in mine if label in c.model]
             if with_label:
                 curves.append(Curve(f"model {VARIANT_NAMES[label]} {sensor}",
                                     np.array([c.hold.interference_um for c in with_label]),
-                                    np.array([spectra.peak(c.model[label].samples_mps2) for c in with_label]),
+                                    np.array([c.model[label].peak for c in with_label]),
                                     model_marker))
     paper = (Curve("paper (simulation), Fig. 13a", np.array(sorted(PAPER_FIG13_PEAK_MPS2)),
                    np.array([PAPER_FIG13_PEAK_MPS2[k] for k in sorted(PAPER_FIG13_PEAK_MPS2)]), "o"),)
@@ -146,21 +147,20 @@ def _spectrum_figure(cases: list[VibrationCase]) -> Figure:
         for name, sig in (("measured", c.measured), ("model", c.model.get(AS_RECORDED.label))):
             if sig is None:
                 continue
-            spec = spectra.amplitude_spectrum(sig.samples_mps2, sig.sample_rate_hz)
-            keep = spec.freq_hz <= 60.0
             curves.append(Curve(f"{name} {c.topic.split('/')[-2]} {c.hold.interference_um:.0f} µm",
-                                spec.freq_hz[keep], spec.amplitude[keep], "-" if name == "measured" else "--"))
-    return Figure("fig13_spectrum", "Fig. 13b analogue: amplitude spectra 0–60 Hz (filtered)", "frequency (Hz)",
+                                sig.spectrum.freq_hz, sig.spectrum.amplitude, "-" if name == "measured" else "--"))
+    note = cut_note([r for c in cases for r in c.results()])
+    return Figure("fig13_spectrum", f"Fig. 13b analogue: amplitude spectra 0–60 Hz (filtered){note}", "frequency (Hz)",
                   "amplitude (m/s²)", tuple(curves), csv=False)
 
 
 def _fig17_time(cases: list[VibrationCase]) -> Figure:
     case = min(cases, key=lambda c: abs(c.hold.interference_um - PAPER_OPTIMUM_INTERFERENCE_UM))
-    n = int(min(1.0 * case.measured.sample_rate_hz, case.measured.samples_mps2.size))
+    n = case.measured.head_mps2.size
     t = np.arange(n) / case.measured.sample_rate_hz
-    curves = [Curve("experiment (measured)", t, case.measured.samples_mps2[:n])]
+    curves = [Curve("experiment (measured)", t, case.measured.head_mps2)]
     for label, sig in case.model.items():
-        m = min(n, sig.samples_mps2.size)
-        curves.append(Curve(f"model {VARIANT_NAMES[label]}", t[:m], sig.samples_mps2[:m], "--"))
+        m = min(n, sig.head_mps2.size)
+        curves.append(Curve(f"model {VARIANT_NAMES[label]}", t[:m], sig.head_mps2[:m], "--"))
     return Figure("fig17_time", f"Fig. 17a analogue: filtered time domain, {case.hold.label}, {case.topic}",
                   "time in window (s)", "acceleration (m/s²)", tuple(curves), csv=False)

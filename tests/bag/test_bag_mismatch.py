@@ -199,10 +199,11 @@ def test_damaged_bag_on_every_reading_path(damaged, capsys):
     path, offset = damaged
     file = next(path.glob("*.mcap"))
     where = f"{file} is corrupt (chunk at byte {offset}): chunk fails its CRC"
-    with pytest.raises(BagError, match=re.escape(where)):
-        load_run(path)
-    assert cli.main(["analyse", str(path)]) == 1
-    assert where in one_line(capsys.readouterr().err)
+    run = load_run(path)  # the analyser reads up to the damage (issue 17) and says where it stopped
+    assert run.stopped is not None and where in run.stopped.reason and run.stopped.byte_offset == offset
+    assert cli.main(["analyse", str(path)]) == 1  # what precedes the damage holds no hold to compare
+    err = one_line(capsys.readouterr().err)
+    assert "never held a set-point" in err and "incomplete bag: read up to the damage" in err and where in err
     assert cli_bag.main(["info", str(path)]) == 1
     assert where in one_line(capsys.readouterr().err)
     with BagReader(path) as bag:

@@ -198,12 +198,14 @@ def test_not_a_bag(tmp_path):
         build_paper_report([tmp_path / "junk"], tmp_path / "out")
 
 
-def test_truncated_bag(tmp_path):
+def test_truncated_bag_is_reported_up_to_the_damage(tmp_path):
+    # issue 17: a bag cut off (still being written, or killed) is analysed up to where it ends
     bag = write_bag(tmp_path / "cut", BagSpec(plc=plc_states(VIB_STEPS[:2])))
     mcap = next(bag.glob("*.mcap"))
     mcap.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 2])
-    with pytest.raises(AnalysisError):
-        build_paper_report([bag], tmp_path / "out")
+    report = build_paper_report([bag], tmp_path / "out")
+    (line,) = [f for f in report.findings if "read up to the damage" in f]
+    assert "truncated" in line and "byte" in line
 
 
 def test_missing_plc_topic(tmp_path):
