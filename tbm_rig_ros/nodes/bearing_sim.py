@@ -29,7 +29,7 @@ from tbm_rig_ros.model.structure import load_structure_file
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
-from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.nodes.runtime import Counted, ns_to_stamp, run_node, stamp_to_ns
 
 
 def _check_vibration_model(value: str) -> None:
@@ -112,8 +112,8 @@ class BearingSimNode(Node):
         # no /clock publisher at all in wall-clock (HIL) runs: an empty /clock would be recorded
         self.clock_pub = self.create_publisher(Clock, contract.CLOCK, CLOCK_QOS) \
             if p["publish_clock"] else None
-        self.state_pub = self.create_publisher(BearingState, contract.in_node_namespace(contract.BEARING_STATE), DATA_QOS)
-        self.vib_pub = self.create_publisher(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), DATA_QOS)
+        self.state_pub = Counted(self.create_publisher(BearingState, contract.in_node_namespace(contract.BEARING_STATE), DATA_QOS))
+        self.vib_pub = Counted(self.create_publisher(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), DATA_QOS))
         self.create_subscription(PlcState, contract.in_node_namespace(contract.PLC_STATE), self._on_plc, DATA_QOS)
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/stop", self._srv_stop)

@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import signal
 import sys
+import time
 from typing import Callable, Protocol
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -100,8 +102,53 @@ def _close(node: Node | None) -> int:
         signal.signal(number, signal.SIG_IGN)
     close = getattr(node, "close", None)
     code = close() if close is not None else None
+    _finish_publishing(node)
     node.destroy_node()
     return int(code or 0)
+
+
+class Counted:
+    """A publisher that counts what it publishes: at shutdown `run_node` logs one line per
+    counted publisher, ``published /rig/plc/state: 1234 messages`` (`PUBLISHED_LINE`), so that a
+    recording can be checked against what was sent. Sequence gaps cannot show a lost tail (a
+    stream that stalls and never resumes has none); this count can."""
+
+    def __init__(self, publisher) -> None:
+        self._publisher = publisher
+        self.count = 0
+        _COUNTED.append(self)
+
+    def publish(self, msg) -> None:
+        self._publisher.publish(msg)
+        self.count += 1
+
+    def __getattr__(self, name: str):
+        return getattr(self._publisher, name)
+
+
+_COUNTED: list[Counted] = []
+PUBLISHED_LINE = "published {topic}: {count} messages"
+ACK_WAIT_S = 1.0
+"""At shutdown, how long a node waits in all for the reliable readers of its counted publishers
+to acknowledge what it sent (`Publisher.wait_for_all_acked`), well below the launcher's 5 s SIGINT
+grace. Without the wait the last messages published before the node stops can die with its
+DataWriter. It narrows, but does not close, a loss seen in tests/system/test_many_rigs.py runs on
+a loaded machine: with the publishers stopped before the recorder, the bag held 2–71 fewer
+messages of a topic than its publisher logged, with every message acknowledged and no gap (a
+lost tail leaves none). The cause is not found (README: Many rigs)."""
+
+
+def _finish_publishing(node: Node) -> None:
+    """Wait for each counted publisher's readers to acknowledge, then log its count."""
+    deadline = time.monotonic() + ACK_WAIT_S
+    for publisher in _COUNTED:
+        try:
+            left_s = max(0.0, deadline - time.monotonic())
+            acked = publisher.wait_for_all_acked(Duration(nanoseconds=int(left_s * 1e9)))
+        except Exception:  # noqa: BLE001 - the context is already shut down: nothing to wait for
+            acked = False
+        line = PUBLISHED_LINE.format(topic=publisher.topic_name, count=publisher.count)
+        node.get_logger().info(line if acked else f"{line} (not all acknowledged within {ACK_WAIT_S:g} s: the last may be lost)")
 
 
 def stamp_to_ns(stamp) -> int:
