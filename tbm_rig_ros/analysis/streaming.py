@@ -73,8 +73,9 @@ class Moments:
         x = np.asarray(chunk, dtype=float)
         if x.size == 0:
             return self
+        largest = max(float(x.max()), -float(x.min()))  # |x|'s largest without an |x| array
         return Moments(self.count + x.size, self.sum_squares + float(np.dot(x, x)),
-                       max(self.largest_abs, float(np.max(np.abs(x)))))
+                       max(self.largest_abs, largest))
 
     @property
     def peak(self) -> float:
