@@ -187,8 +187,38 @@ class ExcitationGenerator:
         return out
 
     def force_n(self, first_sample: int, count: int, inputs: ExcitationInput) -> np.ndarray:
-        """Dynamic force at samples first_sample .. first_sample + count - 1 (N)."""
-        return self.forces_n([(first_sample, count, inputs)])
+        """Dynamic force at samples first_sample .. first_sample + count - 1 (N). One step's
+        path, kept apart from `forces_n` (which gives the same samples for many steps at once)
+        because the block path's bookkeeping made a single 0.05 s step 15–40 % slower;
+        tests/analysis/test_replay_blocks.py holds the two equal."""
+        if count == 0:
+            return np.zeros(0)
+        times_s = np.arange(first_sample, first_sample + count) / self._fs
+        self._retime(first_sample / self._fs, inputs)
+        distance_m = self._ref_distance_m + self._speed_m_per_s * (times_s - self._ref_time_s)
+        chips = inputs.normal_force_n * self._sawtooth(distance_m)
+        smooth, self._smooth_state = lfilter(self._smooth_b, self._smooth_a, chips, zi=self._smooth_state)
+        crush = inputs.normal_force_n * self._params.crush_rms_fraction * self._crushing_one(
+            count, inputs.rolling_speed_m_per_s)
+        return smooth + crush + self._varying_compliance_one(times_s, inputs)
+
+    def _crushing_one(self, n: int, speed_m_per_s: float) -> np.ndarray:
+        corner_hz = speed_m_per_s / self._params.crush_correlation_length_m
+        pole = math.exp(-2.0 * math.pi * corner_hz / self._fs)
+        gain = math.sqrt(max(1.0 - pole * pole, 0.0))
+        white = self._crush_rng.standard_normal(n)
+        out, _ = lfilter([gain], [1.0, -pole], white, zi=[pole * self._crush_last])
+        self._crush_last = float(out[-1])
+        return out
+
+    def _varying_compliance_one(self, times_s: np.ndarray, inputs: ExcitationInput) -> np.ndarray:
+        if inputs.vc_displacement_amplitude_m == 0.0:
+            return np.zeros_like(times_s)
+        z = self._geometry.roller_count
+        cage = self._ref_cage_rad + self._cage_rad_per_s * (times_s - self._ref_time_s)
+        omega_vc = z * self._cage_rad_per_s
+        amplitude = self._params.hub_mass_kg * inputs.vc_displacement_amplitude_m * omega_vc * omega_vc
+        return amplitude * np.cos(z * cage)
 
     def forces_n(self, segments: Sequence[tuple[int, int, ExcitationInput]]) -> np.ndarray:
         """``force_n`` of consecutive segments (first_sample, count, inputs), concatenated: the same

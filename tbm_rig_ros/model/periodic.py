@@ -143,7 +143,15 @@ class PathAngles:
         self._cutter_rad = self._head_rad = 0.0
 
     def __call__(self, speed_rpm: float, count: int) -> tuple[np.ndarray, np.ndarray]:
-        return self.segments([speed_rpm], np.array([count], dtype=np.int64))
+        """One block's angles (`segments` gives the same for many blocks at once)."""
+        rotation_hz = speed_rpm / 60.0
+        w_cutter, w_head = 2.0 * math.pi * rotation_hz, 2.0 * math.pi * (rotation_hz * self._head_per_cutter)
+        t = np.arange(count) / self._fs
+        cutter, head = self._cutter_rad + w_cutter * t, self._head_rad + w_head * t
+        span = count / self._fs
+        self._cutter_rad = (self._cutter_rad + w_cutter * span) % (2.0 * math.pi)
+        self._head_rad = (self._head_rad + w_head * span) % (2.0 * math.pi)
+        return cutter, head
 
     def segments(self, speeds_rpm: Sequence[float], counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The angles of consecutive blocks (``counts[i]`` samples at ``speeds_rpm[i]``), concatenated:

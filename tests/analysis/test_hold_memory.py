@@ -1,5 +1,8 @@
 """A bag whose hold does not fit a small memory budget is summarised for the paper report within
-it (issue 17): peak resident memory of a child process (VmHWM, as benchmarks/analyse.py)."""
+it (issue 17): the peak resident memory of a child process (VmHWM, as benchmarks/analyse.py) above
+its resident memory once the analyser is imported stays within the budget's share for signals
+(`memory_mb - BASE_MB`). The growth, not the whole peak, is what the budget sizes: the imported
+libraries' resident pages varied by 65 MB between a fresh CI venv (305 MB peak) and this one (240)."""
 
 from __future__ import annotations
 
@@ -10,7 +13,7 @@ import sys
 import numpy as np
 
 from analysis.paper_bag_factory import BagSpec, Step, plc_states, write_bag
-from tbm_rig_ros.analysis.streaming import BYTES_PER_CHUNK_SAMPLE
+from tbm_rig_ros.analysis.streaming import BASE_MB, BYTES_PER_CHUNK_SAMPLE
 
 FS = 20_000.0
 HOLD_S = 250.0
@@ -19,11 +22,13 @@ CHILD = """
 import json, sys
 from tbm_rig_ros.analysis.streaming import MemoryBudget
 from tbm_rig_ros.paper.report import summarise_bag
+def rss_mb(field):
+    with open("/proc/self/status") as status:
+        return next(int(line.split()[1]) for line in status if line.startswith(field)) / 1024
+base = rss_mb("VmRSS")
 summary = summarise_bag(sys.argv[1], MemoryBudget(int(sys.argv[2])))
 (result,) = summary.measured.values()
-with open("/proc/self/status") as status:
-    hwm = next(int(line.split()[1]) for line in status if line.startswith("VmHWM")) / 1024
-print(json.dumps({"peak_rss_mb": hwm, "cut": result.cut, "samples": result.samples, "peak": result.peak}))
+print(json.dumps({"peak_rss_mb": rss_mb("VmHWM"), "base_rss_mb": base, "cut": result.cut, "samples": result.samples, "peak": result.peak}))
 """
 
 
@@ -38,4 +43,4 @@ def test_a_long_hold_is_summarised_within_a_small_budget(tmp_path):
                          text=True, cwd=tmp_path)
     got = json.loads(out.stdout.strip().splitlines()[-1])
     assert got["cut"] and got["samples"] > 0.99 * (HOLD_S - 2) * FS
-    assert got["peak_rss_mb"] < BUDGET_MB
+    assert got["peak_rss_mb"] - got["base_rss_mb"] < BUDGET_MB - BASE_MB, got
