@@ -203,7 +203,9 @@ def assert_complete(bag: Path) -> None:
     """Every topic recorded with 0 sequence gaps, and the recorder counted 0 lost on each."""
     run = load_run(bag)
     gaps = {topic: stats.sequence_gaps for topic, stats in run.stats.items()}
-    assert gaps and all(stats.count > 0 for stats in run.stats.values()) and set(gaps.values()) == {0}, gaps
+    counts = {topic: stats.count for topic, stats in run.stats.items()}
+    assert gaps and all(counts.values()) and set(gaps.values()) == {0}, \
+        ({t for t, n in counts.items() if not n}, gaps)
     lost = {k: v for k, v in run.custom_data.items() if k.startswith("recorder.lost.")}
     assert {f"recorder.lost.{topic}" for topic in run.stats} <= set(lost) and set(lost.values()) == {"0"}, lost
 
@@ -325,7 +327,8 @@ def run_hil_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, int]:
         host_a = up(stack, hosts.a, env, path, "--only", HOST_A_NODES, "--wall-clock")
         host_b = up(stack, hosts.b, env, path, "--only", "dh5980_y,thermo_body,recorder", "--wall-clock")
         watch = start(stack, hosts.b, env, sys.executable, "-c", WATCHER, f"{device_topic}={HIL_BLOCKS}",
-                      f"{hil.SIMULATED_TOPIC}=1", f"{contract.PLC_STATE}=1", cwd=tmp_path)
+                      f"{hil.SIMULATED_TOPIC}=1", f"{contract.PLC_STATE}=1",
+                      f"{contract.temperature_topic(contract.BODY_PROBE)}=1", cwd=tmp_path)
         device = start(stack, hosts.a, env, sys.executable, str(script), device_topic, "seat_x", hil.SENSOR_ID,
                        str(hil.RATE_HZ), str(hil.BLOCK_SAMPLES), str(hil.AMPLITUDE_MPS2),
                        str(hil.FREQUENCY_HZ), cwd=tmp_path)
