@@ -43,6 +43,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from domains import benchmark_domain_id  # noqa: E402
 
 from tbm_rig_ros import contract  # noqa: E402
+from tbm_rig_ros.analysis.accel_store import parse_accel  # noqa: E402
 from tbm_rig_ros.bag import BagReader, CdrReader  # noqa: E402
 from tbm_rig_ros.experiment.errors import ConductorError  # noqa: E402
 from tbm_rig_ros.experiment.fleet import Fleet  # noqa: E402
@@ -192,15 +193,11 @@ def read_bag(bag: Path, n: int, window: dict) -> dict:
 
 
 def _samples(type_name: str, data: bytes) -> int:
-    """Samples a block carries (AccelBlock: float32 array; VibrationBlock: its channels)."""
-    if type_name == "tbm_rig_msgs/msg/AccelBlock":
-        r = CdrReader(data)
-        r.read_header()
-        r.uint64()
-        r.string()
-        r.float64()
-        return len(r.float32_array())
-    return 0
+    """Samples an AccelBlock carries (the analyser's own head parse); 0 for other types."""
+    if type_name != "tbm_rig_msgs/msg/AccelBlock":
+        return 0
+    head = parse_accel(data)
+    return 0 if head is None else head.count
 
 
 def _slope(pairs: list[tuple[int, int]]) -> float:
