@@ -1,5 +1,5 @@
-"""Accelerometer samples kept out of memory: AccelBlock payloads read without deserialising them,
-their float32 samples appended to an anonymous temporary file and read back per window.
+"""AccelBlock payloads read without deserialising them: the small fields, and where the float32
+samples sit (`sample_store` keeps them out of memory).
 
 An AccelBlock's CDR layout is fixed (header, sequence, sensor_id, sample_rate_hz, samples_mps2),
 so the offset of the sample array follows from the two string lengths; `parse_accel` reads the
@@ -10,10 +10,7 @@ from this layout is decoded by rosbags instead.
 
 from __future__ import annotations
 
-import os
 import struct
-import tempfile
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -110,77 +107,3 @@ def matches(head: AccelHead, decoded) -> bool:
     return (head.stamp_ns, head.frame_id, head.sequence, head.sensor_id, head.sample_rate_hz,
             head.count) == (stamp, decoded.header.frame_id, decoded.sequence, decoded.sensor_id,
                             decoded.sample_rate_hz, len(decoded.samples_mps2))
-
-
-class SpillWriter:
-    """Appends float32 samples to an anonymous temporary file (deleted when closed), unbuffered:
-    a batch of payloads goes to the kernel in `os.writev` calls straight from the payloads' bytes
-    (one copy, where a buffered writer copies twice: 0.7 against about 1.4 GB/s measured here)."""
-
-    def __init__(self) -> None:
-        self._file = tempfile.TemporaryFile(prefix="tbm-rig-accel-", buffering=0)
-        self.count = 0
-
-    def append(self, samples: np.ndarray) -> None:
-        self._write([np.ascontiguousarray(samples, dtype="<f4").data])
-        self.count += samples.size
-
-    def append_payload(self, data: bytes, head: AccelHead) -> None:
-        """The samples of a parsed payload, copied straight from its bytes."""
-        self._write([memoryview(data)[head.samples_offset:head.samples_offset + SAMPLE_BYTES * head.count]])
-        self.count += head.count
-
-    def append_rows(self, rows: AccelRows) -> None:
-        """The samples of many parsed blocks, straight from their payloads."""
-        first, end = rows.samples_offset, rows.samples_offset + SAMPLE_BYTES * rows.count
-        self._write([memoryview(data)[first:end] for data in rows.payloads])
-        self.count += rows.count * len(rows.payloads)
-
-    def _write(self, pieces: list) -> None:
-        fd = self._file.fileno()
-        for at in range(0, len(pieces), _IOV_MAX):
-            group = pieces[at:at + _IOV_MAX]
-            written = os.writev(fd, group)
-            wanted = sum(len(piece) for piece in group)
-            if written < wanted:  # a short write (a full disk raises): the rest in plain writes
-                rest = memoryview(b"".join(bytes(piece) for piece in group))[written:]
-                while rest:
-                    rest = rest[os.write(fd, rest):]
-
-    def finish(self) -> SpilledSamples:
-        """The samples written so far, readable by slice; the writer hands its file over."""
-        return SpilledSamples(self._file, self.count)
-
-
-_IOV_MAX = min(1024, os.sysconf("SC_IOV_MAX"))
-
-
-@dataclass(frozen=True, eq=False)
-class SpilledSamples:
-    """Array-like view of spilled samples: `len`, `size`, and `[a:b]` → float64 array read from
-    the file (os.pread: safe from several threads). `close()` frees the file (also freed when the
-    object is garbage-collected, the file having no name)."""
-
-    file: object
-    size: int
-
-    def __len__(self) -> int:
-        return self.size
-
-    def __getitem__(self, index: slice) -> np.ndarray:
-        if not isinstance(index, slice) or index.step not in (None, 1):
-            raise TypeError("spilled samples are read by contiguous slice only")
-        first, stop, _ = index.indices(self.size)
-        return self.read(first, max(0, stop - first))
-
-    def read(self, first: int, count: int) -> np.ndarray:
-        """Samples [first, first + count) as float64."""
-        raw = os.pread(self.file.fileno(), count * SAMPLE_BYTES, first * SAMPLE_BYTES)
-        return np.frombuffer(raw, dtype="<f4").astype(np.float64)
-
-    def __array__(self, dtype=None, copy=None) -> np.ndarray:
-        out = self.read(0, self.size)
-        return out if dtype is None else out.astype(dtype)
-
-    def close(self) -> None:
-        self.file.close()

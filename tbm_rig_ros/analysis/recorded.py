@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import functools
 import re
-from array import array
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,8 +17,9 @@ import numpy as np
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.analysis.errors import AnalysisError
-from tbm_rig_ros.analysis.accel_store import SpilledSamples, SpillWriter, matches, parse_accel, parse_accel_rows
-from tbm_rig_ros.bag import BagError, BagReader
+from tbm_rig_ros.analysis.accel_store import matches, parse_accel, parse_accel_rows
+from tbm_rig_ros.analysis.sample_store import SampleWriter, StoredSamples
+from tbm_rig_ros.bag import BagError, BagReader, MessageBatch
 from tbm_rig_ros.bag.reader import RawMessage
 from tbm_rig_ros.analysis.flat_cdr import FlatLayout
 from tbm_rig_ros.bag.schema import ros2_type_name
@@ -67,8 +67,8 @@ class AccelSeries:
     block_stamps_ns: np.ndarray
     block_sequences: np.ndarray
     block_sizes: np.ndarray
-    samples_mps2: np.ndarray | SpilledSamples   # blocks concatenated in order (gaps not filled);
-    # from a bag: spilled to a temporary file, read by slice ([a:b] gives a float64 array)
+    samples_mps2: np.ndarray | StoredSamples   # blocks concatenated in order (gaps not filled);
+    # from a bag: left in the bag or spilled to a temporary file, read by slice ([a:b]: float64)
 
     def _runs_between(self, start_ns: int, end_ns: int) -> list[tuple[int, int]]:
         """(first sample, end sample) of each contiguous run of blocks starting in [start, end)."""
@@ -137,7 +137,7 @@ def load_run(path: Path, rig: str | None = None) -> RecordedRun:
     payload does not match its schema. A bag damaged part-way, or still being written (no
     footer), is read up to the damage: `RecordedRun.stopped` says where and why.
     `rig`: the namespace of the rig to read (`rig_namespaces`) in a bag of several; with one rig
-    it may be left out. Accelerometer samples go to a temporary file, not to memory
+    it may be left out. Accelerometer samples stay in the bag (or go to a temporary file), not to memory
     (`AccelSeries.samples_mps2`), so memory does not grow with the bag's length."""
     path = Path(path)
     try:
@@ -193,7 +193,7 @@ def _load(reader: BagReader, path: Path, rig: str | None, opened_with: str) -> R
     wanted = _rig_topics(reader.topics, rig, path)
     topics = {name: _TopicReader(name, info.type, decoder, _flat_layout(reader, name, info.type))
               for name, info in reader.topics.items() if name in wanted}
-    failure = _read_all(reader.messages(sorted(wanted)), topics)
+    failure = _read_all(reader.batches(sorted(wanted)), topics)
     types = {t: r.type_name for t, r in topics.items()}
     stats = {t: r.stats() for t, r in topics.items()}
     by_type = lambda wanted: [t for t in types if types[t] == wanted and topics[t].count]  # noqa: E731
@@ -209,19 +209,19 @@ def _load(reader: BagReader, path: Path, rig: str | None, opened_with: str) -> R
     return RecordedRun(path, stats, plc, bearing, accel, temperature, dict(reader.metadata.custom_data), names, stop)
 
 
-def _read_all(messages: Iterator, topics: dict[str, _TopicReader]) -> str:
-    """Feed every message to its topic's reader; "" or the reader's error where the bag is damaged
+def _read_all(batches: Iterator[MessageBatch], topics: dict[str, _TopicReader]) -> str:
+    """Feed every batch to its topic's reader; "" or the reader's error where the bag is damaged
     (a payload that does not match its schema raises: that is not damage but a wrong schema)."""
     failure = ""
     while True:
         try:
-            raw = next(messages)
+            batch = next(batches)
         except StopIteration:
             break
         except BagError as exc:
             failure = str(exc)
             break
-        topics[raw.topic].add(raw)
+        topics[batch.topic].add(batch)
     for topic in topics.values():
         topic.flush()
     return failure
@@ -279,32 +279,43 @@ class _TopicReader:
     def __init__(self, topic: str, type_name: str, decoder: MessageDecoder, flat: FlatLayout | None = None) -> None:
         self.topic, self.type_name, self._decoder, self._flat = topic, type_name, decoder, flat
         self.count = 0
-        self.mcap_sequences = array("q")
+        self._mcap_sequences: list[np.ndarray] = []
         self._stamps: list[np.ndarray] = []      # header stamps (ns), per flushed run
         self._sequences: list[np.ndarray] = []   # the message's own `sequence` field, where it has one
         self._numbers: list[np.ndarray] = []     # decoded topics: (rows, len(_fields)) per run
         self.programs: dict[str, None] = {}
         self._fields = {PLC: PLC_FIELDS, BEARING: BEARING_FIELDS, TEMPERATURE: ("temperature",)}.get(type_name, ())
         self._accel: _AccelReader | None = _AccelReader(topic) if type_name == ACCEL else None
-        self._pending: list[bytes] = []
+        self._pending: list = []                 # payloads (bytes or memoryview)
+        self._pending_at: list[int] = []         # each one's byte offset in `_pending_file`, -1 if none
+        self._pending_file: Path | None = None
         self._pending_rows: list[tuple] = []     # values read one message at a time, not yet stored
         self._fast = self._accel is not None or flat is not None
         self.read = self._accel is not None or bool(self._fields)  # else its payloads are only counted
 
-    def add(self, raw) -> None:
-        self.count += 1
-        self.mcap_sequences.append(raw.sequence)
+    def add(self, batch: MessageBatch) -> None:
+        if not len(batch):
+            return
+        first = self.count == 0
+        self.count += len(batch)
+        self._mcap_sequences.append(batch.sequences)
         if not self.read:
             return
-        if self.count == 1:
-            self._fast = self._fast and self._agrees(raw)
-        self._pending.append(raw.data)
+        if first:
+            self._fast = self._fast and self._agrees(bytes(batch.payloads[0]))
+        if self._pending and batch.file != self._pending_file:
+            self.flush()
+        self._pending.extend(batch.payloads)
+        at = batch.payload_offsets
+        self._pending_at.extend(at.tolist() if at is not None and batch.file is not None else [-1] * len(batch))
+        self._pending_file = batch.file
         if len(self._pending) >= BATCH:
             self.flush()
 
-    def _agrees(self, raw) -> bool:
+    def _agrees(self, data: bytes) -> bool:
         """Whether the fast reading of the topic's first payload equals rosbags' decoding (a
         payload that matches no schema raises BagError here)."""
+        raw = RawMessage(self.topic, 0, 0, 0, data)
         msg = self._decoder.decode(raw, 1)
         if self._accel is not None:
             head = parse_accel(raw.data)
@@ -314,16 +325,19 @@ class _TopicReader:
     def flush(self) -> None:
         """Read the pending payloads, run by run of equal length."""
         pending, self._pending = self._pending, []
+        at, self._pending_at = np.array(self._pending_at, dtype=np.int64), []
         if not pending:
             return
         lengths = np.fromiter(map(len, pending), dtype=np.int64, count=len(pending))
         ends = [*(np.flatnonzero(np.diff(lengths)) + 1).tolist(), len(pending)]
         for start, end in zip([0, *ends[:-1]], ends):
-            self._read_run(pending[start:end])
+            self._read_run(pending[start:end], at[start:end])
         self._store_rows()
 
-    def _read_run(self, run: list[bytes]) -> None:
-        if self._fast and self._accel is not None and self._accel.add_rows(run, self):
+    def _read_run(self, run: list, at: np.ndarray) -> None:
+        """One run of equal-length payloads; `at`: their offsets in `_pending_file` (-1: none)."""
+        in_file = self._pending_file if at.size and at.min() >= 0 else None
+        if self._fast and self._accel is not None and self._accel.add_rows(run, self, in_file, at):
             return
         rows = np.frombuffer(b"".join(run), dtype=np.uint8).reshape(len(run), -1) \
             if self._fast and self._flat is not None else None
@@ -337,7 +351,7 @@ class _TopicReader:
 
     def _one(self, data: bytes) -> None:
         """One payload the column reading could not take: the fast reader's, else rosbags'."""
-        raw, number = RawMessage(self.topic, 0, 0, 0, data), self.count
+        raw, number = RawMessage(self.topic, 0, 0, 0, bytes(data)), self.count
         if self._accel is not None:
             stamp, sequence = self._accel.add(raw, self._decoder, number, self._fast)
             self._pending_rows.append((stamp, sequence))
@@ -404,7 +418,8 @@ class _TopicReader:
         sequence numbers the recorder stored in the MCAP records (0 = unknown). Time-grid gaps need
         rig-time header stamps: only decoded topics get them (log times are the recorder's wall clock)."""
         own = self.sequences
-        seq = own if own.size else np.array([s for s in self.mcap_sequences if s > 0], dtype=np.int64)
+        stored = np.concatenate(self._mcap_sequences) if self._mcap_sequences else np.empty(0, dtype=np.int64)
+        seq = own if own.size else stored[stored > 0]
         gaps = int(np.sum(np.maximum(np.diff(seq) - 1, 0))) if seq.size > 1 else 0
         period, grid_gaps, missing = grid_gaps_of(np.sort(self.stamps))
         return TopicStats(self.topic, self.type_name, self.count, gaps, int(seq[0]) if seq.size else None,
@@ -419,10 +434,11 @@ class _AccelReader:
         self.sizes: list[np.ndarray] = []
         self.first = None   # (sensor_id, frame_id) of the first block
         self.rates: set[float] = set()
-        self.spill = SpillWriter()
+        self.spill = SampleWriter()
 
-    def add_rows(self, run: list[bytes], topic: _TopicReader) -> bool:
-        """Many blocks of one length at once; False if they need reading one at a time."""
+    def add_rows(self, run: list, topic: _TopicReader, file: Path | None, at: np.ndarray) -> bool:
+        """Many blocks of one length at once (their samples left where they are in `file` at
+        payload offsets `at`, if a file is given); False if they need reading one at a time."""
         parsed = parse_accel_rows(run)
         if parsed is None:
             return False
@@ -431,7 +447,7 @@ class _AccelReader:
             self.first = (head.sensor_id, head.frame_id)
         self.rates.update(np.unique(parsed.sample_rates_hz).tolist())
         self.sizes.append(np.full(len(parsed.stamps_ns), parsed.count, dtype=np.int64))
-        self.spill.append_rows(parsed)
+        self.spill.append_rows(parsed, file, at if file is not None else None)
         topic.add_accel_columns(parsed.stamps_ns, parsed.sequences)
         return True
 

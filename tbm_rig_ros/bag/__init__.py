@@ -18,7 +18,7 @@ from .errors import BagError
 from .info import bag_info
 from .metadata import BagMetadata, FileInfo, TopicInfo, read_metadata, write_metadata
 from .qos import DURATION_INFINITE_NS, QosProfile
-from .reader import BagReader, RawMessage
+from .reader import BagReader, MessageBatch, RawMessage
 from .recover import FileRecovery, RecoveryReport, recover_bag
 from .schema import default_search_paths, message_definition, type_hash
 from .typestore import typestore_from_bag
@@ -34,6 +34,7 @@ __all__ = [
     "CdrReader",
     "FileInfo",
     "FileRecovery",
+    "MessageBatch",
     "QosProfile",
     "RawMessage",
     "RecoveryReport",

@@ -32,6 +32,7 @@ from ._index import SOURCE_SUMMARY, SOURCE_SUMMARY_NO_CRC, Entry, Index
 from ._records import (
     FOOTER_RECORD_SIZE,
     RECORD_HEAD,
+    ChunkHead,
     Malformed,
     chunk_data,
     parse_channel,
@@ -274,6 +275,16 @@ class McapFile:
 
     def _load_indexed_chunk(self, entry: Entry) -> list[Message]:
         """The messages of the chunk a ChunkIndex names, checked against that index."""
+        head, data, _ = self.indexed_chunk(entry)
+        records, _, _ = split_records(bytes(data))
+        messages = [r for r, _ in records if isinstance(r, Message)]
+        for message in messages:
+            self._check_message(message, head.start, head.end)
+        return messages
+
+    def indexed_chunk(self, entry: Entry) -> tuple[ChunkHead, bytes | memoryview, int]:
+        """(head, uncompressed records, file offset of the records or -1 if compressed) of the
+        chunk a ChunkIndex names, checked against that index and its CRC; Malformed if not."""
         expect = entry.expect
         assert expect is not None  # noqa: S101 - summary entries always carry their index
         head_bytes = _read_at(self._stream, entry.offset, RECORD_HEAD.size)
@@ -296,11 +307,12 @@ class McapFile:
         if said != (expect.message_start_time, expect.message_end_time, expect.compression):
             raise Malformed(f"its head says (start, end, compression) = {said}, its chunk index "
                             f"{(expect.message_start_time, expect.message_end_time, expect.compression)}")
-        records, _, _ = split_records(chunk_data(head, body[head.head_size:]))
-        messages = [r for r, _ in records if isinstance(r, Message)]
-        for message in messages:
-            self._check_message(message, head.start, head.end)
-        return messages
+        at = entry.offset + RECORD_HEAD.size + head.head_size if head.compression == "" else -1
+        return head, chunk_data(head, memoryview(body)[head.head_size:]), at
+
+    def read_at(self, offset: int, count: int) -> bytes:
+        """Up to ``count`` bytes of the file from ``offset``."""
+        return _read_at(self._stream, offset, count)
 
     def _check_message(self, message: Message, start: int, end: int) -> None:
         """Malformed unless the message's channel is declared and its time in range."""
@@ -338,9 +350,9 @@ class McapFile:
                 _, _, message, verified = heapq.heappop(heap)
                 counted[message.channel_id] = counted.get(message.channel_id, 0) + 1
                 yield message, verified
-        self._check_counts(channel_ids, counted)
+        self.check_counts(channel_ids, counted)
 
-    def _check_counts(self, channel_ids: frozenset[int] | None, counted: dict[int, int]) -> None:
+    def check_counts(self, channel_ids: frozenset[int] | None, counted: dict[int, int]) -> None:
         """After a full pass: BagError unless the chunks held what the statistics count."""
         if not self._counted or self._recover:
             return

@@ -17,8 +17,11 @@ from types import TracebackType
 from typing import NamedTuple
 
 import yaml
+from mcap.records import Message
 
 import tbm_rig_ros.bag._yaml as _yaml
+from ._batches import MessageBatch, grouped
+from ._batches import batches as file_batches
 from ._mcapfile import McapFile
 from .errors import BagError
 from .metadata import (
@@ -275,6 +278,26 @@ class BagReader:
             return streams[0]
         return heapq.merge(*streams, key=attrgetter("log_time_ns"))
 
+    def batches(self, topics: Iterable[str] | None = None) -> Iterator[MessageBatch]:
+        """The messages of ``topics`` (None: all) as batches (`MessageBatch`: a chunk's messages
+        of one topic as arrays, payloads as memoryviews): within a topic in the order
+        :meth:`messages` gives, across topics in no set order. A full pass at a fraction of
+        :meth:`messages`'s cost per message, with the same checks; BagError from the iterator
+        where the bag is damaged, after every batch before the damage."""
+        if not self._open:
+            raise BagError(f"bag {self.path} is closed")
+        wanted = None if topics is None else {self._topic(t).info.name for t in topics}
+        picked = [(file, channels, frozenset(cid for cid, t in channels.items()
+                                             if wanted is None or t.info.name in wanted))
+                  for file, channels in zip(self._files, self._by_channel)]
+        picked = [p for p in picked if p[2]]
+        if not _files_in_sequence([file for file, _, _ in picked]):
+            yield from _grouped_raw(self.messages(topics))
+            return
+        for file, channels, ids in picked:
+            for batch in file_batches(file, ids):
+                yield replace(batch, topic=channels[batch.channel_id].info.name, file=file.path)
+
     def close(self) -> None:
         """Close all files (idempotent)."""
         self._open = False
@@ -297,6 +320,24 @@ def _raw_messages(file: McapFile, channels: dict[int, _Topic],
     for m in file.messages(ids):
         yield RawMessage(channels[m.channel_id].info.name, m.log_time, m.publish_time,
                          m.sequence, m.data)
+
+
+def _files_in_sequence(files: list[McapFile]) -> bool:
+    """True if the files follow one another in log time (a split bag), so that reading them one
+    after the other keeps each topic's order."""
+    spans = sorted((f.index.start, f.index.end) for f in files if f.index.start is not None)
+    return len(files) < 2 or all(a[1] <= b[0] for a, b in zip(spans, spans[1:])) and \
+        [f.index.start for f in files if f.index.start is not None] == [s for s, _ in spans]
+
+
+def _grouped_raw(messages: Iterator[RawMessage]) -> Iterator[MessageBatch]:
+    """Merged messages (of files that overlap in time) as batches; ``verified`` False: the
+    merged stream does not say which CRC vouched for what."""
+    ids: dict[str, int] = {}
+    tagged = ((Message(channel_id=ids.setdefault(m.topic, len(ids)), sequence=m.sequence, log_time=m.log_time_ns,
+                       publish_time=m.publish_time_ns, data=m.data), False) for m in messages)
+    for batch in grouped(tagged):
+        yield replace(batch, topic=next(t for t, i in ids.items() if i == batch.channel_id))
 
 
 def _file_info(file: McapFile) -> FileInfo:

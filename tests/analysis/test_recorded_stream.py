@@ -12,7 +12,7 @@ import pytest
 
 from analysis.paper_bag_factory import PLC_TOPIC, BagSpec, Step, plc_states, write_bag
 from tbm_rig_ros.analysis import analyse_bag
-from tbm_rig_ros.analysis.accel_store import SpilledSamples
+from tbm_rig_ros.analysis.sample_store import SPILL, StoredSamples
 from tbm_rig_ros.analysis.recorded import load_run
 from tbm_rig_ros.bag import BagReader
 from tbm_rig_ros.bag.typestore import MessageDecoder
@@ -34,10 +34,11 @@ def bag(tmp_path_factory):
     return write_bag(tmp_path_factory.mktemp("stream") / "bag", spec)
 
 
-def test_samples_are_spilled_and_read_back_as_written(bag):
+def test_samples_stay_in_the_bag_and_are_read_back_as_written(bag):
     run = load_run(bag)
     acc = run.accel[X_TOPIC]
-    assert isinstance(acc.samples_mps2, SpilledSamples)
+    assert isinstance(acc.samples_mps2, StoredSamples)
+    assert acc.samples_mps2.sources.size == acc.block_sizes.size and (acc.samples_mps2.sources != SPILL).all()
     written = _samples(1).astype(np.float32).astype(float)
     np.testing.assert_array_equal(acc.samples_between(0, 10**12), written)
     np.testing.assert_array_equal(acc.samples_between(5 * 10**9, 7 * 10**9), written[25_000:35_000])
