@@ -268,6 +268,11 @@ them in one go, at about a microsecond a message, where one message at a time co
 Python; 2048 AccelBlocks of 1000 samples are 8 MB."""
 
 
+PENDING_BATCHES = 16
+"""Batches a topic's pending payloads span at most: each payload is a view of its chunk, so this
+bounds the chunks kept in memory (a 1 Hz topic would otherwise keep one chunk per message)."""
+
+
 class _TopicReader:
     """Collects one topic's messages as compact arrays while the bag is read (one pass).
 
@@ -289,6 +294,7 @@ class _TopicReader:
         self._pending: list = []                 # payloads (bytes or memoryview)
         self._pending_at: list[int] = []         # each one's byte offset in `_pending_file`, -1 if none
         self._pending_file: Path | None = None
+        self._pending_batches = 0                # batches (chunks) the pending payloads keep in memory
         self._pending_rows: list[tuple] = []     # values read one message at a time, not yet stored
         self._fast = self._accel is not None or flat is not None
         self.read = self._accel is not None or bool(self._fields)  # else its payloads are only counted
@@ -309,7 +315,8 @@ class _TopicReader:
         at = batch.payload_offsets
         self._pending_at.extend(at.tolist() if at is not None and batch.file is not None else [-1] * len(batch))
         self._pending_file = batch.file
-        if len(self._pending) >= BATCH:
+        self._pending_batches += 1
+        if len(self._pending) >= BATCH or self._pending_batches >= PENDING_BATCHES:
             self.flush()
 
     def _agrees(self, data: bytes) -> bool:
@@ -326,6 +333,7 @@ class _TopicReader:
         """Read the pending payloads, run by run of equal length."""
         pending, self._pending = self._pending, []
         at, self._pending_at = np.array(self._pending_at, dtype=np.int64), []
+        self._pending_batches = 0
         if not pending:
             return
         lengths = np.fromiter(map(len, pending), dtype=np.int64, count=len(pending))

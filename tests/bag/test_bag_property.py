@@ -178,13 +178,54 @@ class Outcome:
     recovered: list[Key] | BagError
 
 
+def _read_batched(path: Path) -> dict[str, list[Key]]:
+    """Every message of a bag by `BagReader.batches`, per topic, each payload also found at its
+    stated file offset."""
+    out: dict[str, list[Key]] = {}
+    with BagReader(path) as bag:
+        for batch in bag.batches():
+            keys = out.setdefault(batch.topic, [])
+            for i, payload in enumerate(batch.payloads):
+                keys.append((batch.topic, int(batch.log_times_ns[i]), int(batch.publish_times_ns[i]),
+                             int(batch.sequences[i]), bytes(payload)))
+                if batch.payload_offsets is not None:
+                    at = int(batch.payload_offsets[i])
+                    assert batch.file.read_bytes()[at:at + len(payload)] == bytes(payload)
+    return out
+
+
+def _by_topic(keys: list[Key]) -> dict[str, list[Key]]:
+    out: dict[str, list[Key]] = {}
+    for key in keys:
+        out.setdefault(key[0], []).append(key)
+    return out
+
+
+def _raw_messages(path: Path) -> list[Key]:
+    with BagReader(path) as bag:
+        return [(m.topic, m.log_time_ns, m.publish_time_ns, m.sequence, m.data) for m in bag.messages()]
+
+
+def _check_batched(directory: Path) -> None:
+    """The batch path reads what the message path reads (payloads not decoded), topic by topic,
+    or fails as it does."""
+    strict = _outcome(lambda: _raw_messages(directory))
+    batched = _outcome(lambda: _read_batched(directory))
+    if isinstance(strict, BagError):
+        assert isinstance(batched, BagError), "batches() read a bag that messages() refuses"
+    else:
+        assert batched == _by_topic(strict)
+
+
 def _run_readers(directory: Path) -> Outcome:
     strict = _outcome(lambda: _read_messages(directory))
+    _check_batched(directory)
     info = _outcome(lambda: bag_info(directory))
     report = _outcome(lambda: recover_bag(directory))
     if isinstance(report, BagError):
         return Outcome(strict, info, report)
     recovered = _read_messages(directory)  # a recovered bag must read strictly, no BagError
+    _check_batched(directory)
     again = recover_bag(directory)
     assert not again.changed, again.describe()  # idempotent
     return Outcome(strict, info, recovered)
