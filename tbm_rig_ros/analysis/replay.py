@@ -24,6 +24,7 @@ import numpy as np
 from scipy import signal
 
 from tbm_rig_ros.analysis.errors import AnalysisError
+from tbm_rig_ros.analysis.replay_pipeline import Pipeline, pipeline_workers
 from tbm_rig_ros.analysis.recorded import RecordedRun
 from tbm_rig_ros.analysis.streaming import Moments
 from tbm_rig_ros.model import OperatingPoint, Profile, RigModel, RigParameters, profile_parameters
@@ -134,35 +135,44 @@ def replay(run: RecordedRun, params: RigParameters, until_ns: int, variant: Repl
     The whole vibration is kept (8 bytes per sample and mount): for long windows use
     `replay_moments`."""
     seat, disc = [], []
-    stamps, temps = _stepped(run, params, until_ns, variant, vibration, dynamics, ambient_c,
-                             lambda block: (seat.append(block.seat_x_mps2), disc.append(block.disc_y_mps2)))
+    stamps, temps, _ = step_through(run, params, until_ns, lambda block: (seat.append(block.seat_x_mps2),
+                                                                          disc.append(block.disc_y_mps2)),
+                                    variant, vibration, dynamics, ambient_c)
     return ModelReplay(variant, stamps, temps, int(run.plc.stamps_ns[0]),
                        np.concatenate(seat or [np.empty(0)]), np.concatenate(disc or [np.empty(0)]),
                        params.sample_rate_hz)
 
 
 def replay_moments(run: RecordedRun, params: RigParameters, window_ns: tuple[int, int],
-                   dynamics: bool = False) -> tuple[ModelReplay, dict[str, Moments]]:
+                   dynamics: bool = False, workers: int | None = None) -> tuple[ModelReplay, dict[str, Moments]]:
     """`replay` up to the window's end keeping no vibration: each mount's in-band signal (the
     DH5980 band filter run block by block, its state carried: the same samples as `dh5980_band` of
     the whole channel) is reduced to the running peak and RMS of its samples inside `window_ns`
-    — what `ModelReplay.channel_between` over the window would give, in constant memory."""
-    fs = params.sample_rate_hz
-    start_ns = int(run.plc.stamps_ns[0])
-    bands = {m: BandFilter(fs) for m in MOUNTS}
-    found = {m: Moments() for m in MOUNTS}
-
-    def take(block: BlockResult) -> None:
-        k = block.first_sample_index + np.arange(block.seat_x_mps2.size)
-        t_ns = start_ns + (k * 1e9 / fs).astype(np.int64)
-        inside = (t_ns >= window_ns[0]) & (t_ns < window_ns[1])
-        for mount, channel in (("seat_x", block.seat_x_mps2), ("disc_y", block.disc_y_mps2)):
-            band = bands[mount](channel)
-            found[mount] = found[mount].add(band if inside.all() else band[inside])
-
-    stamps, temps = _stepped(run, params, window_ns[1], AS_RECORDED, True, dynamics, None, take)
+    — what `ModelReplay.channel_between` over the window would give, in constant memory.
+    `workers` 2: the vibration in a second process (`replay_pipeline`, the same numbers); None:
+    2 for long histories on a machine with two cores (`pipeline_workers`)."""
+    take = WindowMoments(params.sample_rate_hz, int(run.plc.stamps_ns[0]), window_ns)
+    stamps, temps, take = step_through(run, params, window_ns[1], take, dynamics=dynamics, workers=workers)
     empty = np.empty(0)
-    return ModelReplay(AS_RECORDED, stamps, temps, start_ns, empty, empty, fs), found
+    return ModelReplay(AS_RECORDED, stamps, temps, take.start_ns, empty, empty, params.sample_rate_hz), take.found
+
+
+class WindowMoments:
+    """A replay's `take`: each mount's in-band samples inside a window reduced to `Moments`
+    (picklable: it may run in the pipeline's worker and come back)."""
+
+    def __init__(self, rate_hz: float, start_ns: int, window_ns: tuple[int, int]) -> None:
+        self.rate_hz, self.start_ns, self.window_ns = rate_hz, start_ns, window_ns
+        self.bands = {m: BandFilter(rate_hz) for m in MOUNTS}
+        self.found = {m: Moments() for m in MOUNTS}
+
+    def __call__(self, block: BlockResult) -> None:
+        k = block.first_sample_index + np.arange(block.seat_x_mps2.size)
+        t_ns = self.start_ns + (k * 1e9 / self.rate_hz).astype(np.int64)
+        inside = (t_ns >= self.window_ns[0]) & (t_ns < self.window_ns[1])
+        for mount, channel in (("seat_x", block.seat_x_mps2), ("disc_y", block.disc_y_mps2)):
+            band = self.bands[mount](channel)
+            self.found[mount] = self.found[mount].add(band if inside.all() else band[inside])
 
 
 class BandFilter:
@@ -191,28 +201,43 @@ BLOCK_MAX_STEPS = 1024
 """Steps per block at most (thermal-only replays, steps without samples)."""
 
 
-def _stepped(run: RecordedRun, params: RigParameters, until_ns: int, variant: ReplayVariant, vibration: bool,
-             dynamics: bool, ambient_c: float | None,
-             take: Callable[[BlockResult], object]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """The replay's loop: (stamps at the end of each step, node temperatures); `take(block)` is
-    given each block of steps' `BlockResult` (its vibration) as it comes."""
+def step_through(run: RecordedRun, params: RigParameters, until_ns: int, take: Callable[[BlockResult], object],
+                 variant: ReplayVariant = AS_RECORDED, vibration: bool = True, dynamics: bool = False,
+                 ambient_c: float | None = None, workers: int | None = 1
+                 ) -> tuple[np.ndarray, dict[str, np.ndarray], Callable[[BlockResult], object]]:
+    """The replay's loop: (stamps at the end of each step, node temperatures, `take`); `take(block)`
+    is given each block of steps' `BlockResult` (its vibration) as it comes. `workers` 2 (None: by
+    `pipeline_workers`): the vibration and `take` run in a worker process, and the `take` returned
+    is the worker's after the last block (it must pickle); 1: all here, `take` itself."""
     stamps, v = run.plc.stamps_ns, run.plc.values
     model = RigModel(variant_parameters(params, variant), initial_temperature_c=_initial_c(run),
                      dynamics=dynamics, vibration=vibration)
     last = min(int(np.searchsorted(stamps, until_ns, side="left")), stamps.size - 1)
+    workers = pipeline_workers(last) if workers is None else workers
     temps = {n: np.empty(last) for n in NODES}
     ambient = {} if ambient_c is None else {"ambient_temperature_c": float(ambient_c)}
     interference = v["interference_um"] if variant.interference_um is None else np.full(stamps.size,
                                                                                          variant.interference_um)
     durations_s = np.diff(stamps[:last + 1]) / 1e9
-    for lo, hi in _blocks(durations_s, params.sample_rate_hz if vibration else 0.0):
-        ops = [OperatingPoint(float(v["thrust_n"][i]), float(v["speed_rpm"][i]), float(interference[i]), **ambient)
-               for i in range(lo, hi)]
-        block = model.steps(ops, durations_s[lo:hi].tolist())
-        for n in NODES:
-            temps[n][lo:hi] = [getattr(snap, f"{n}_temperature_c") for snap in block.snapshots]
-        take(block)
-    return stamps[1:last + 1].copy(), temps
+    pipe = Pipeline(model.params, model.dynamics, take) if workers > 1 and vibration else None
+    try:
+        for lo, hi in _blocks(durations_s, params.sample_rate_hz if vibration else 0.0):
+            ops = [OperatingPoint(float(v["thrust_n"][i]), float(v["speed_rpm"][i]), float(interference[i]),
+                                  **ambient) for i in range(lo, hi)]
+            block = model.advance_steps(ops, durations_s[lo:hi].tolist()) if pipe else \
+                model.steps(ops, durations_s[lo:hi].tolist())
+            for n in NODES:
+                temps[n][lo:hi] = [getattr(snap, f"{n}_temperature_c") for snap in block.snapshots]
+            if pipe:
+                pipe.send(block)
+            else:
+                take(block)
+        if pipe:
+            take = pipe.finish()
+    finally:
+        if pipe:
+            pipe.close()
+    return stamps[1:last + 1].copy(), temps, take
 
 
 def _blocks(durations_s: np.ndarray, sample_rate_hz: float) -> list[tuple[int, int]]:

@@ -20,6 +20,7 @@ module              responsibility
 ``csm``             the CSM rock forces and their slopes (the rock contact's stiffness)
 ``light_vibration`` the lighter vibration model (chipping and path errors on the structure, no roller law)
 ``parameters``      ``OperatingPoint``, ``RigParameters``: the bottom, imported by the rest
+``rig_vibration``   ``RigVibration``: a step's vibration from its quasi-static state (light or dynamics model)
 ``rig``             ``RigModel.step`` and ``predict_steady``: the interface of the simulator node
 ``stiffness``       stiffness curves versus load and interference (the paper's Figs 5-7)
 ``thermal_curves``  steady and transient temperatures, thermal displacements (Figs 9-11)
@@ -38,8 +39,9 @@ from .excitation import ExcitationParameters
 from .press_fit import FitParameters, FitResult, ShaftFinish, lame_fit
 from .heat import HeatParameters
 from .parameters import OperatingPoint, RigParameters
-from .rig import (BearingSnapshot, RigModel, SteadyPrediction, StepResult,
+from .rig import (BearingSnapshot, RigModel, StateBlock, SteadyPrediction, StepResult,
                   predict_steady)
+from .rig_vibration import RigVibration
 from .thermal import Node, ThermalNetwork, ThermalParameters
 from .vibration import ModeFilter, StructuralMode
 from .profiles import Profile, profile_parameters
@@ -47,7 +49,7 @@ from .profiles import Profile, profile_parameters
 __all__ = [
     "ContactParameters", "Profile", "profile_parameters", "BEARING_32006X", "BEARING_STEEL", "BearingGeometry", "BearingSnapshot", "ExcitationParameters",
     "FitParameters", "FitResult", "HeatParameters", "LoadDistribution", "Material", "ModeFilter",
-    "ModelInputError", "Node", "OperatingPoint", "RigModel", "RigParameters", "ShaftFinish",
-    "SteadyPrediction", "StepResult", "StructuralMode", "ThermalNetwork", "ThermalParameters",
+    "ModelInputError", "Node", "OperatingPoint", "RigModel", "RigParameters", "RigVibration", "ShaftFinish",
+    "StateBlock", "SteadyPrediction", "StepResult", "StructuralMode", "ThermalNetwork", "ThermalParameters",
     "lame_fit", "load_distribution", "predict_steady",
 ]

@@ -24,10 +24,11 @@ from .press_fit import (effective_interference_m, lame_fit, operating_clearance_
 from .heat import heat_by_node, heat_sources
 from .thermal import Node, ThermalNetwork
 from .thermal_displacement import thermal_displacement
-from .light_vibration import LightSegment, LightVibration
+from .light_vibration import LightVibration
+from .rig_vibration import NO_SAMPLES, RigVibration, Segment, segment
 from .parameters import OperatingPoint, RigParameters
 
-__all__ = ["BearingSnapshot", "BlockResult", "RigModel", "SteadyPrediction",
+__all__ = ["BearingSnapshot", "BlockResult", "RigModel", "StateBlock", "SteadyPrediction",
            "StepResult", "predict_steady", "steady_temperatures_c"]
 
 CLEARANCE_QUANTUM_M = 1e-9
@@ -89,6 +90,16 @@ class BlockResult:
     disc_y_mps2: np.ndarray
     first_sample_index: int
     """Global index k of seat_x_mps2[0]; its time is k / sample_rate_hz."""
+    end_time_ns: int
+
+
+@dataclass(frozen=True, eq=False)
+class StateBlock:
+    """Consecutive steps' state (``RigModel.advance_steps``) and their vibration's inputs."""
+
+    snapshots: tuple[BearingSnapshot, ...]
+    segments: tuple[Segment, ...]   # one per step; none without vibration
+    first_sample_index: int
     end_time_ns: int
 
 
@@ -242,13 +253,11 @@ class RigModel:
         require_in_range("initial_temperature_c", initial_temperature_c, -20.0, 200.0)
         self.params = params
         self.vibration = vibration
-        self._dynamics = None
-        if dynamics and vibration:
-            from .dynamics.stepper import DynamicsStepper  # numba: compiled only when asked for
-            self._dynamics = DynamicsStepper(params, params.sample_rate_hz, params.seed)
+        self.dynamics = dynamics and vibration
+        self.vibration_model = RigVibration(params, self.dynamics) if vibration else None
+        """The model's vibration and its state (None without vibration)."""
         self._network = ThermalNetwork(params.geometry, params.material, params.thermal)
         self._temperatures_c = np.full(len(Node), float(initial_temperature_c))
-        self._light = LightVibration(params, params.seed)
         rate = Fraction(params.sample_rate_hz)
         self._rate_num, self._rate_den = rate.numerator, rate.denominator * _NS_PER_S
         self._time_ns = 0
@@ -289,47 +298,37 @@ class RigModel:
         self._time_ns = end_ns
         return state, self._sample_index(start_ns), self._sample_index(end_ns), end_ns
 
+    def _segment(self, op: OperatingPoint, state: _QuasiStatic, first: int, last: int) -> Segment:
+        snapshot = state.snapshot
+        return segment(self.dynamics, op, state.excitation, 2.0 * snapshot.radial_stiffness_n_per_m,
+                       snapshot.clearance_um * 1e-6, first, last - first)
+
     def step(self, op: OperatingPoint, duration_s: float) -> StepResult:
         """Advance by ``duration_s`` (rounded to whole ns) at a constant operating point."""
         state, first, last, end_ns = self._advance(op, duration_s)
-        if not self.vibration:
-            return StepResult(state.snapshot, _NO_SAMPLES, _NO_SAMPLES, first, end_ns)
-        if self._dynamics is not None:
-            seat, disc = self._dynamics.step(op.radial_load_n, op.speed_rpm, op.interference_um,
-                                             state.snapshot.clearance_um * 1e-6, first, last - first)
-            return StepResult(state.snapshot, seat, disc, first, end_ns)
-        seat, disc = self._light(op, state.excitation, 2.0 * state.snapshot.radial_stiffness_n_per_m, first,
-                                 last - first)
+        if self.vibration_model is None:
+            return StepResult(state.snapshot, NO_SAMPLES, NO_SAMPLES, first, end_ns)
+        seat, disc = self.vibration_model.step(self._segment(op, state, first, last))
         return StepResult(state.snapshot, seat, disc, first, end_ns)
+
+    def advance_steps(self, ops: Sequence[OperatingPoint], durations_s: Sequence[float]) -> StateBlock:
+        """The thermal and quasi-static part of ``steps``: each step's state and what its vibration
+        needs (`RigVibration.block` of the segments gives ``steps``'s samples)."""
+        first_index = self._sample_index(self._time_ns)
+        snapshots, segments = [], []
+        for op, duration_s in zip(ops, durations_s, strict=True):
+            state, first, last, _ = self._advance(op, duration_s)
+            snapshots.append(state.snapshot)
+            if self.vibration:
+                segments.append(self._segment(op, state, first, last))
+        return StateBlock(tuple(snapshots), tuple(segments), first_index, self._time_ns)
 
     def steps(self, ops: Sequence[OperatingPoint], durations_s: Sequence[float]) -> BlockResult:
         """``step`` for each (op, duration) in turn: the same snapshots and samples, the light model's
         vibration computed once for the whole block (its filters over all the block's samples)."""
-        first_index = self._sample_index(self._time_ns)
-        snapshots, light, seats, discs = [], [], [], []
-        for op, duration_s in zip(ops, durations_s, strict=True):
-            state, first, last, _ = self._advance(op, duration_s)
-            snapshots.append(state.snapshot)
-            if not self.vibration:
-                continue
-            if self._dynamics is not None:
-                seat, disc = self._dynamics.step(op.radial_load_n, op.speed_rpm, op.interference_um,
-                                                 state.snapshot.clearance_um * 1e-6, first, last - first)
-                seats.append(seat)
-                discs.append(disc)
-            else:
-                light.append(LightSegment(op, state.excitation, 2.0 * state.snapshot.radial_stiffness_n_per_m,
-                                          first, last - first))
-        if light:
-            seat, disc = self._light.segments(light)
-            seats.append(seat)
-            discs.append(disc)
-        return BlockResult(tuple(snapshots), np.concatenate(seats) if seats else _NO_SAMPLES,
-                           np.concatenate(discs) if discs else _NO_SAMPLES, first_index, self._time_ns)
-
-
-_NO_SAMPLES = np.empty(0)
-_NO_SAMPLES.flags.writeable = False
+        block = self.advance_steps(ops, durations_s)
+        seat, disc = self.vibration_model.block(block.segments) if self.vibration_model else (NO_SAMPLES, NO_SAMPLES)
+        return BlockResult(block.snapshots, seat, disc, block.first_sample_index, block.end_time_ns)
 
 
 def _vibration_statistics(op: OperatingPoint, params: RigParameters, state: _QuasiStatic,

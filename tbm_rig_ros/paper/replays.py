@@ -123,8 +123,8 @@ def _streamed(j: ReplayJob, spec: StreamedHolds) -> HoldReplay:
                 spills[(i, mount)].append(band[(t_ns >= a) & (t_ns < b)])
 
     try:
-        # replay's own loop (the vibration of each step handed to `take`), the one `replay_moments` uses
-        rp._stepped(j.run, j.params, j.until_ns, j.variant, True, j.dynamics, None, take)
+        # replay's own loop (the vibration of each block handed to `take`), the one `replay_moments` uses
+        rp.step_through(j.run, j.params, j.until_ns, take, j.variant, dynamics=j.dynamics)
         holds = dict(spec.holds)
         return HoldReplay(j.variant, {(i, m): _reduced(spill, holds[i], windows[i], fs, spec, m)
                                       for (i, m), spill in spills.items()})
