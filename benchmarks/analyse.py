@@ -5,12 +5,16 @@
 
 Writes a synthetic bag with the project's BagWriter: `--hours` of rig time of one 5000 N, 20 rpm,
 30 µm hold, the PLC and bearing states at 20 Hz, the body probe at 1 Hz and two DH5980 channels
-at 20 kHz in 1000-sample blocks (the rig's own rates: one of each per 0.05 s simulator step). Then, each in a child process of its own
-(peak RSS = that child's VmHWM), side by side in one run: the reader alone (every message
-of the bag, `BagReader.messages`) and the analysis (`analyse_bag`, the path of `tbm-rig analyse
-BAG`, with `--memory-mb`). The analysis's model replay (2 h of rig model at 20 kHz: minutes, one
-core) is timed apart; `mb_per_s` is the bag over the analysis's wall time without the replay,
-`mb_per_s_with_replay` with it. Medians of `--repeats` reader runs; one analysis run.
+at 20 kHz in 1000-sample blocks (the rig's own rates: one of each per 0.05 s simulator step).
+Then, each in a child process of its own (peak RSS = that child's VmHWM), side by side in one
+run: the reader alone (every message of the bag, `BagReader.messages`: the issue's baseline), the
+batch reader alone (`BagReader.batches`: the faster read the analysis itself uses, so the
+strongest baseline) and the analysis (`analyse_bag`, the path of `tbm-rig analyse BAG`, with
+`--memory-mb`). The analysis's model replay (2 h of rig model at 20 kHz, its vibration in a
+second process: `analysis.replay_pipeline`) is timed apart, and that worker's peak RSS is
+reported beside the analysis's; `mb_per_s` is the bag over the analysis's wall time without the
+replay, `mb_per_s_with_replay` with it. Medians of `--repeats` runs of each reader, alternating;
+one analysis run.
 """
 
 from __future__ import annotations
@@ -44,7 +48,10 @@ import json, sys, time
 from tbm_rig_ros.bag import BagReader
 t = time.perf_counter()
 with BagReader(sys.argv[1]) as reader:
-    n = sum(1 for _ in reader.messages())
+    if sys.argv[2] == "messages":
+        n = sum(1 for _ in reader.messages())
+    else:
+        n = sum(len(batch) for batch in reader.batches())
 print(json.dumps({"wall_s": time.perf_counter() - t, "messages": n,
                   "peak_rss_mb": peak_rss_mb()}))
 """
@@ -64,12 +71,21 @@ def timed(*args, **kwargs):
     finally:
         spent.append(time.perf_counter() - t)
 rp.replay_moments = timed
+import tbm_rig_ros.analysis.replay_pipeline as pipeline
+workers = []
+finish = pipeline.Pipeline.finish
+def finished(self):
+    try:
+        return finish(self)
+    finally:
+        workers.append(self.worker_peak_rss_mb)
+pipeline.Pipeline.finish = finished
 t = time.perf_counter()
 analysis = analyse_bag(Path(sys.argv[1]), budget=MemoryBudget(int(sys.argv[2])))
 wall = time.perf_counter() - t
 print(analysis_text(analysis), file=sys.stderr)
 print(json.dumps({"wall_s": wall, "replay_s": sum(spent),
-                  "peak_rss_mb": peak_rss_mb(),
+                  "peak_rss_mb": peak_rss_mb(), "replay_worker_peak_rss_mb": workers[0] if workers else None,
                   "rows": [[r.quantity, r.measured, r.model] for r in analysis.rows]}))
 """
 
@@ -121,19 +137,31 @@ def child(script: str, *args: str) -> dict:
 
 def measure(bag: Path, memory_mb: int, repeats: int) -> dict:
     size_mb = sum(f.stat().st_size for f in bag.glob("*.mcap")) / 1e6
-    readers = [child(READER, str(bag)) for _ in range(repeats)]
+    readers, batches = [], []
+    for _ in range(repeats):   # side by side, alternating
+        readers.append(child(READER, str(bag), "messages"))
+        batches.append(child(READER, str(bag), "batches"))
     analysis = child(ANALYSIS, str(bag), str(memory_mb))
     reader_s = statistics.median(r["wall_s"] for r in readers)
+    batch_s = statistics.median(r["wall_s"] for r in batches)
     stream_s = analysis["wall_s"] - analysis["replay_s"]
+    worker_mb = analysis["replay_worker_peak_rss_mb"]
     return {"bag_mb": round(size_mb, 1), "memory_mb": memory_mb,
             "wall_s": round(analysis["wall_s"], 2), "replay_s": round(analysis["replay_s"], 2),
             "wall_without_replay_s": round(stream_s, 2), "mb_per_s": round(size_mb / stream_s, 1),
             "mb_per_s_with_replay": round(size_mb / analysis["wall_s"], 1),
             "peak_rss_mb": round(analysis["peak_rss_mb"], 1),
-            "reader": {"mb_per_s": round(size_mb / reader_s, 1), "wall_s": round(reader_s, 3),
-                       "runs_s": [round(r["wall_s"], 3) for r in readers],
-                       "peak_rss_mb": round(max(r["peak_rss_mb"] for r in readers), 1)},
-            "ratio_to_reader": round(reader_s / stream_s, 3), "rows": analysis["rows"]}
+            "replay_worker_peak_rss_mb": None if worker_mb is None else round(worker_mb, 1),
+            "peak_rss_mb_both_processes": round(analysis["peak_rss_mb"] + (worker_mb or 0.0), 1),
+            "reader": _reader(size_mb, reader_s, readers),
+            "batch_reader": _reader(size_mb, batch_s, batches),
+            "ratio_to_reader": round(reader_s / stream_s, 3),
+            "ratio_to_batch_reader": round(batch_s / stream_s, 3), "rows": analysis["rows"]}
+
+
+def _reader(size_mb: float, median_s: float, runs: list[dict]) -> dict:
+    return {"mb_per_s": round(size_mb / median_s, 1), "wall_s": round(median_s, 3),
+            "runs_s": [round(r["wall_s"], 3) for r in runs], "peak_rss_mb": round(max(r["peak_rss_mb"] for r in runs), 1)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -152,7 +180,9 @@ def main(argv: list[str] | None = None) -> int:
     args.out.write_text(json.dumps(result, indent=1) + "\n")
     print(json.dumps({k: v for k, v in result.items() if k != "rows"}, indent=1))
     print(f"analysis {result['mb_per_s']} MB/s (without the replay) / reader {result['reader']['mb_per_s']} MB/s "
-          f"= {result['ratio_to_reader']}; peak RSS {result['peak_rss_mb']} MB")
+          f"= {result['ratio_to_reader']}; / batch reader {result['batch_reader']['mb_per_s']} MB/s = "
+          f"{result['ratio_to_batch_reader']}; peak RSS {result['peak_rss_mb']} MB "
+          f"(+ replay worker {result['replay_worker_peak_rss_mb']} MB)")
     return 0
 
 

@@ -73,7 +73,8 @@ def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None,
     window = (hold.start_ns + round(SETTLE_S * 1e9), hold.end_ns)
     op = OperatingPoint(hold.radial_load_n, hold.speed_rpm, hold.interference_um)
     params = rp.run_parameters(run, rp.accel_rate_hz(run), profile_file)
-    model, predicted = rp.replay_moments(run, params, window, dynamics=rp.uses_dynamics(run))
+    model, predicted = rp.replay_moments(run, params, window, dynamics=rp.uses_dynamics(run),
+                                         memory_mb=budget.memory_mb)
     rows = (_temperature_rows(run, model, window) + _accel_rows(run, predicted, window, budget.chunk_samples)
             + _count_rows(run))
     return Analysis(run, op, window, tuple(rows), predict_steady(op, params, vibration_duration_s=0.0))

@@ -144,14 +144,18 @@ def replay(run: RecordedRun, params: RigParameters, until_ns: int, variant: Repl
 
 
 def replay_moments(run: RecordedRun, params: RigParameters, window_ns: tuple[int, int],
-                   dynamics: bool = False, workers: int | None = None) -> tuple[ModelReplay, dict[str, Moments]]:
+                   dynamics: bool = False, workers: int | None = None,
+                   memory_mb: int | None = None) -> tuple[ModelReplay, dict[str, Moments]]:
     """`replay` up to the window's end keeping no vibration: each mount's in-band signal (the
     DH5980 band filter run block by block, its state carried: the same samples as `dh5980_band` of
     the whole channel) is reduced to the running peak and RMS of its samples inside `window_ns`
     — what `ModelReplay.channel_between` over the window would give, in constant memory.
     `workers` 2: the vibration in a second process (`replay_pipeline`, the same numbers); None:
-    2 for long histories on a machine with two cores (`pipeline_workers`)."""
+    by `pipeline_workers` (long histories, two cores, a `memory_mb` budget with room for it)."""
     take = WindowMoments(params.sample_rate_hz, int(run.plc.stamps_ns[0]), window_ns)
+    if workers is None:
+        steps = int(np.searchsorted(run.plc.stamps_ns, window_ns[1], side="left"))
+        workers = pipeline_workers(steps, memory_mb)
     stamps, temps, take = step_through(run, params, window_ns[1], take, dynamics=dynamics, workers=workers)
     empty = np.empty(0)
     return ModelReplay(AS_RECORDED, stamps, temps, take.start_ns, empty, empty, params.sample_rate_hz), take.found
@@ -203,17 +207,16 @@ BLOCK_MAX_STEPS = 1024
 
 def step_through(run: RecordedRun, params: RigParameters, until_ns: int, take: Callable[[BlockResult], object],
                  variant: ReplayVariant = AS_RECORDED, vibration: bool = True, dynamics: bool = False,
-                 ambient_c: float | None = None, workers: int | None = 1
+                 ambient_c: float | None = None, workers: int = 1
                  ) -> tuple[np.ndarray, dict[str, np.ndarray], Callable[[BlockResult], object]]:
     """The replay's loop: (stamps at the end of each step, node temperatures, `take`); `take(block)`
-    is given each block of steps' `BlockResult` (its vibration) as it comes. `workers` 2 (None: by
-    `pipeline_workers`): the vibration and `take` run in a worker process, and the `take` returned
-    is the worker's after the last block (it must pickle); 1: all here, `take` itself."""
+    is given each block of steps' `BlockResult` (its vibration) as it comes. `workers` 2: the
+    vibration and `take` run in a worker process, and the `take` returned is the worker's after
+    the last block (it must pickle); 1: all here, `take` itself."""
     stamps, v = run.plc.stamps_ns, run.plc.values
     model = RigModel(variant_parameters(params, variant), initial_temperature_c=_initial_c(run),
                      dynamics=dynamics, vibration=vibration)
     last = min(int(np.searchsorted(stamps, until_ns, side="left")), stamps.size - 1)
-    workers = pipeline_workers(last) if workers is None else workers
     temps = {n: np.empty(last) for n in NODES}
     ambient = {} if ambient_c is None else {"ambient_temperature_c": float(ambient_c)}
     interference = v["interference_um"] if variant.interference_um is None else np.full(stamps.size,

@@ -1,9 +1,9 @@
 """One long replay on two cores: its steps' state here, their vibration in a worker process.
 
 A replay is a serial loop, but its two halves depend on each other one way only: each step's
-thermal and quasi-static state (`RigModel.advance_steps`: about 40 % of a light-model step)
+thermal and quasi-static state (`RigModel.advance_steps`: about 30 % of a light-model step)
 gives the inputs of its vibration (`RigVibration.block`, then the replay's `take`: band filter
-and running statistics, the other 60 %), and nothing flows back. So this process steps the state
+and running statistics, the other 70 %), and nothing flows back. So this process steps the state
 and sends each block's segments to a worker that owns a `RigVibration` made from the same
 parameters (the same draws: the samples are the very ones of the serial loop) and hands every
 block to `take`, which it returns at the end. At most `IN_FLIGHT` messages of
@@ -28,14 +28,20 @@ BLOCKS_PER_MESSAGE = 16
 IN_FLIGHT = 8
 POLL_S = 0.5            # how often a blocked put or get looks whether the worker still lives
 PIPELINE_MIN_STEPS = 40_000
-"""Below this many model steps a replay runs in one process: the worker's start (forkserver and
-the model's imports: 2–5 s measured on the shared 2-core machine) would cost about what it saves
-(~0.3 ms of a 0.5 ms light-model step at 20 kHz: 40 000 steps, 33 min of rig time, save ~12 s)."""
+"""Below this many model steps a replay runs in one process. Measured on the shared 2-core machine
+(issue 17): the worker starts in about 1.9 s, and two processes running flat out each run about
+27 % slower than one alone, so the pipeline saves little: 36 000 steps took 13.5-14.2 s against
+14.6-15.2 s in one process, 144 000 steps 58.6 s against 68.6 s."""
+PIPELINE_MIN_MEMORY_MB = 512
+"""The worker's own resident memory (108 MB measured, the model's imports) must fit in the budget
+beside the analysis (about 280 MB at 1024 MiB): below this budget, one process."""
 
 
-def pipeline_workers(steps: int) -> int:
-    """2 for a replay of at least `PIPELINE_MIN_STEPS` steps on a machine with 2 cores, else 1."""
-    return 2 if steps >= PIPELINE_MIN_STEPS and (os.cpu_count() or 1) >= 2 else 1
+def pipeline_workers(steps: int, memory_mb: int | None = None) -> int:
+    """2 for a replay of at least `PIPELINE_MIN_STEPS` steps on a machine with 2 cores and (if
+    given) a memory budget of at least `PIPELINE_MIN_MEMORY_MB`, else 1."""
+    enough = memory_mb is None or memory_mb >= PIPELINE_MIN_MEMORY_MB
+    return 2 if steps >= PIPELINE_MIN_STEPS and enough and (os.cpu_count() or 1) >= 2 else 1
 
 
 class PipelineError(RuntimeError):
@@ -53,6 +59,7 @@ class Pipeline:
                                         name="tbm-rig-replay-vibration", daemon=True)
         self._process.start()
         self._pending: list[tuple] = []
+        self.worker_peak_rss_mb: float | None = None   # the worker's VmHWM, once it has finished
 
     def send(self, block: StateBlock) -> None:
         self._pending.append((block.segments, block.first_sample_index, block.end_time_ns))
@@ -75,7 +82,8 @@ class Pipeline:
         self._process.join()
         if kind == "error":
             raise value
-        return value
+        take, self.worker_peak_rss_mb = value
+        return take
 
     def _put(self, message: list | None) -> None:
         while True:
@@ -113,13 +121,23 @@ class Pipeline:
 
 def _work(params: RigParameters, dynamics: bool, take: Callable[[BlockResult], Any],
           inbox: multiprocessing.Queue, outbox: multiprocessing.Queue) -> None:
-    """The worker: every block's vibration, handed to `take`; then ("done", take) or ("error", exc)."""
+    """The worker: every block's vibration, handed to `take`; then ("done", (take, its peak RSS))
+    or ("error", exc)."""
     try:
         vibration = RigVibration(params, dynamics)
         while (message := inbox.get()) is not None:
             for segments, first, end_ns in message:
                 seat, disc = vibration.block(segments)
                 take(BlockResult((), seat, disc, first, end_ns))
-        outbox.put(("done", take))
+        outbox.put(("done", (take, peak_rss_mb())))
     except BaseException as exc:  # noqa: BLE001 - every failure goes back to the caller
         outbox.put(("error", exc))
+
+
+def peak_rss_mb() -> float | None:
+    """This process's peak resident memory (VmHWM, MiB); None where /proc does not say."""
+    try:
+        with open("/proc/self/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith("VmHWM")) / 1024
+    except (OSError, StopIteration, ValueError):
+        return None

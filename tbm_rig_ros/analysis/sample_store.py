@@ -1,11 +1,12 @@
 """Accelerometer samples kept out of memory, read back per window.
 
 Samples of blocks from uncompressed chunks stay where they are, in the bag: only their file
-offsets are kept (8 + 8 bytes a block). Samples that have no place in a file (compressed chunks,
+offsets are kept (17 bytes a block). Samples that have no place in a file (compressed chunks,
 payloads rosbags decoded) go to an anonymous temporary file, written unbuffered with `os.writev`
 straight from the payloads (one copy). Either way the store is a list of extents (source, byte
-offset, samples) read back by `StoredSamples[a:b]` with `os.pread` (safe from several threads),
-one read per run of nearby extents of a source, at most `READ_SPAN_BYTES` at a time.
+offset, samples) read back by `StoredSamples[a:b]` with `os.preadv` (safe from several threads):
+one call per run of nearby extents of a source (at most `READ_SPAN_BYTES` from first to last),
+the samples going straight into the result and the bytes between them into a scratch buffer.
 """
 
 from __future__ import annotations
@@ -112,21 +113,21 @@ class StoredSamples:
 
     def read(self, first: int, count: int) -> np.ndarray:
         """Samples [first, first + count) as float64."""
+        out = np.empty(max(count, 0), dtype="<f4")
         if count <= 0:
-            return np.empty(0)
+            return out.astype(np.float64)
         k0 = int(np.searchsorted(self.starts, first, side="right")) - 1
         k1 = int(np.searchsorted(self.starts, first + count, side="left"))
         lo = np.maximum(self.starts[k0:k1], first) - self.starts[k0:k1]
         hi = np.minimum(self.starts[k0 + 1:k1 + 1], first + count) - self.starts[k0:k1]
         byte_lo = self.offsets[k0:k1] + SAMPLE_BYTES * lo
         byte_hi = self.offsets[k0:k1] + SAMPLE_BYTES * hi
-        pieces = []
+        into = np.concatenate([[0], np.cumsum(hi - lo)]) * SAMPLE_BYTES   # where each piece goes in `out`
+        view, scratch = memoryview(out).cast("B"), memoryview(bytearray(MAX_GAP_BYTES))
         for a, b in _groups(self.sources[k0:k1], byte_lo, byte_hi):
             fd = self.files[int(self.sources[k0 + a])].fileno()
-            base = int(byte_lo[a])
-            raw = memoryview(os.pread(fd, int(byte_hi[b - 1]) - base, base))
-            pieces.extend(raw[x - base:y - base] for x, y in zip(byte_lo[a:b].tolist(), byte_hi[a:b].tolist()))
-        return np.frombuffer(b"".join(pieces), dtype="<f4").astype(np.float64)
+            _scatter_read(fd, view, scratch, byte_lo[a:b], byte_hi[a:b], into[a:b])
+        return out.astype(np.float64)
 
     def __array__(self, dtype=None, copy=None) -> np.ndarray:
         out = self.read(0, self.size)
@@ -135,6 +136,27 @@ class StoredSamples:
     def close(self) -> None:
         for file in self.files:
             file.close()
+
+
+def _scatter_read(fd: int, out: memoryview, scratch: memoryview, byte_lo: np.ndarray, byte_hi: np.ndarray,
+                  into: np.ndarray) -> None:
+    """Extents [byte_lo, byte_hi) of a file (ascending, gaps ≤ the scratch) into `out` at `into`,
+    in `os.preadv` calls over the whole span: the bytes between extents go to `scratch`."""
+    lo, hi, into = byte_lo.tolist(), byte_hi.tolist(), into.tolist()
+    buffers: list = []
+    ends: list[int] = []   # file offset where each buffer's bytes end
+    for i, (a, b, at) in enumerate(zip(lo, hi, into)):
+        if i and a > hi[i - 1]:
+            buffers.append(scratch[:a - hi[i - 1]])
+            ends.append(a)
+        buffers.append(out[at:at + b - a])
+        ends.append(b)
+    start = lo[0]
+    for k in range(0, len(buffers), _IOV_MAX):
+        end = ends[min(k + _IOV_MAX, len(buffers)) - 1]
+        if os.preadv(fd, buffers[k:k + _IOV_MAX], start) != end - start:
+            raise OSError(f"short read of stored samples at byte {start}: the file changed or was cut")
+        start = end
 
 
 def _groups(sources: np.ndarray, byte_lo: np.ndarray, byte_hi: np.ndarray) -> list[tuple[int, int]]:

@@ -12,7 +12,8 @@ import pytest
 import tbm_rig_ros.analysis.replay as rp
 from analysis.paper_bag_factory import BagSpec, Step, plc_states, write_bag
 from tbm_rig_ros.analysis.recorded import load_run
-from tbm_rig_ros.analysis.replay_pipeline import Pipeline, PipelineError, pipeline_workers, PIPELINE_MIN_STEPS
+from tbm_rig_ros.analysis.replay_pipeline import (PIPELINE_MIN_MEMORY_MB, PIPELINE_MIN_STEPS, Pipeline,
+                                                  PipelineError, pipeline_workers)
 from tbm_rig_ros.model import OperatingPoint, RigModel, RigParameters
 
 FS = 5000.0
@@ -40,10 +41,12 @@ def test_the_pipelined_replay_gives_the_serial_numbers(run, dynamics):
         np.testing.assert_array_equal(piped.temperatures_c[node], serial.temperatures_c[node])
 
 
-def test_long_histories_take_two_workers_and_short_ones_one():
-    cores = os.cpu_count() or 1
+def test_long_histories_take_two_workers_and_short_ones_or_small_budgets_one():
+    two = 2 if (os.cpu_count() or 1) >= 2 else 1
     assert pipeline_workers(PIPELINE_MIN_STEPS - 1) == 1
-    assert pipeline_workers(PIPELINE_MIN_STEPS) == (2 if cores >= 2 else 1)
+    assert pipeline_workers(PIPELINE_MIN_STEPS) == two
+    assert pipeline_workers(10**6, PIPELINE_MIN_MEMORY_MB) == two
+    assert pipeline_workers(10**6, PIPELINE_MIN_MEMORY_MB - 1) == 1
 
 
 class _FailsAt:
