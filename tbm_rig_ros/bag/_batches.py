@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from mcap.opcode import Opcode
-from mcap.records import Message
+from mcap.records import ChunkIndex, Message
 
 from ._index import Entry
 from ._records import MESSAGE_FIXED, MESSAGE_HEAD, RECORD_HEAD, Malformed, split_records
@@ -114,7 +114,8 @@ def _indexed(file: McapFile, entry: Entry, channel_ids: frozenset[int]) -> list[
     """The chunk's batches by its MessageIndex records; None where the index does not prove out
     (see the module docstring), Malformed where the chunk itself is damaged."""
     head, data, records_at = file.indexed_chunk(entry)
-    index = _message_index(file, entry)
+    assert entry.expect is not None  # noqa: S101 - indexed entries carry their ChunkIndex
+    index = _message_index(file, entry.expect)
     if index is None or any(cid not in file.index.channels for cid in index):
         return None
     offsets = np.concatenate([o for o, _ in index.values()]) if index else np.empty(0, np.int64)
@@ -134,14 +135,14 @@ def _indexed(file: McapFile, entry: Entry, channel_ids: frozenset[int]) -> list[
     return out
 
 
-def _message_index(file: McapFile, entry: Entry) -> dict[int, tuple[np.ndarray, np.ndarray]] | None:
+def _message_index(file: McapFile, expect: ChunkIndex) -> dict[int, tuple[np.ndarray, np.ndarray]] | None:
     """channel id → (record offsets, log times) from the chunk's MessageIndex records; None if
     they do not parse or do not cover the channels the ChunkIndex names."""
-    where = entry.expect.message_index_offsets
+    where = expect.message_index_offsets
     if not where:
         return {}
     first = min(where.values())
-    raw = file.read_at(first, entry.expect.message_index_length)
+    raw = file.read_at(first, expect.message_index_length)
     out = {}
     for cid, offset in where.items():
         at = offset - first
@@ -158,8 +159,9 @@ def _message_index(file: McapFile, entry: Entry) -> dict[int, tuple[np.ndarray, 
 
 def _fields_agree(fixed: np.ndarray, index: dict, start: int, end: int) -> bool:
     """Every indexed offset holds a Message of the index's channel and log time, in the chunk's range."""
-    channels = np.concatenate([np.full(o.size, cid) for cid, (o, _) in index.items()]) if index else []
-    logs = np.concatenate([t for _, t in index.values()]) if index else []
+    empty = np.empty(0, np.int64)
+    channels = np.concatenate([np.full(o.size, cid) for cid, (o, _) in index.items()]) if index else empty
+    logs = np.concatenate([t for _, t in index.values()]) if index else empty
     return bool((fixed["opcode"] == Opcode.MESSAGE).all() and (fixed["length"] >= MESSAGE_FIXED).all()
                 and (fixed["channel_id"] == channels).all() and (fixed["log_time"] == logs).all()
                 and ((fixed["log_time"] >= start) & (fixed["log_time"] <= end)).all())

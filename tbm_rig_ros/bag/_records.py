@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import struct
 from dataclasses import dataclass
+from typing import TypeVar
 
 from mcap.opcode import Opcode
 from mcap.records import (
@@ -265,7 +266,11 @@ def parse_chunk_head(body: bytes) -> ChunkHead:
     return ChunkHead(start, end, size, crc, name, records_length, head_size)
 
 
-def chunk_data(head: ChunkHead, records: bytes, *, exact_size: bool = True) -> bytes:
+_Records = TypeVar("_Records", bytes, memoryview)
+"""A chunk's records as read: bytes, or a memoryview of them (then an uncompressed chunk's come back uncopied)."""
+
+
+def chunk_data(head: ChunkHead, records: _Records, *, exact_size: bool = True) -> _Records | bytes:
     """The uncompressed records of a chunk, size- and (if stored) CRC-checked.
 
     ``exact_size=False``: an uncompressed chunk's records need not match its stated
@@ -284,7 +289,7 @@ def chunk_data(head: ChunkHead, records: bytes, *, exact_size: bool = True) -> b
     return data
 
 
-def _decompress(compression: str, records: bytes, size: int) -> bytes:
+def _decompress(compression: str, records: _Records, size: int) -> _Records | bytes:
     """Decompress at most ``size`` + 1 bytes (so a lying size cannot exhaust memory)."""
     if compression == "":
         return records

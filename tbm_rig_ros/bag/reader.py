@@ -325,9 +325,8 @@ def _raw_messages(file: McapFile, channels: dict[int, _Topic],
 def _files_in_sequence(files: list[McapFile]) -> bool:
     """True if the files follow one another in log time (a split bag), so that reading them one
     after the other keeps each topic's order."""
-    spans = sorted((f.index.start, f.index.end) for f in files if f.index.start is not None)
-    return len(files) < 2 or all(a[1] <= b[0] for a, b in zip(spans, spans[1:])) and \
-        [f.index.start for f in files if f.index.start is not None] == [s for s, _ in spans]
+    spans = [(f.index.start, f.index.end) for f in files if f.index.start is not None and f.index.end is not None]
+    return all(a[1] <= b[0] for a, b in zip(spans, spans[1:]))
 
 
 def _grouped_raw(messages: Iterator[RawMessage]) -> Iterator[MessageBatch]:

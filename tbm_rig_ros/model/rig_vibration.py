@@ -10,13 +10,16 @@ replay may run its vibration in another process (`analysis.replay_pipeline`).
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence, Union
+from typing import TYPE_CHECKING, NamedTuple, Sequence, Union, cast
 
 import numpy as np
 
 from .excitation import ExcitationInput
 from .light_vibration import LightSegment, LightVibration
 from .parameters import OperatingPoint, RigParameters
+
+if TYPE_CHECKING:
+    from .dynamics.stepper import DynamicsStepper
 
 __all__ = ["DynamicsSegment", "RigVibration", "Segment", "segment"]
 
@@ -54,15 +57,20 @@ class RigVibration:
         otherwise the excitation force applied to the modes directly (the light model)."""
         self.dynamics = dynamics
         self._light = LightVibration(params, params.seed)
-        self._stepper = None
+        self._stepper: DynamicsStepper | None = None
         if dynamics:
             from .dynamics.stepper import DynamicsStepper  # numba: compiled only when asked for
             self._stepper = DynamicsStepper(params, params.sample_rate_hz, params.seed)
 
+    def _dynamics(self) -> DynamicsStepper:
+        if self._stepper is None:
+            raise ValueError("a DynamicsSegment given to the light vibration model")
+        return self._stepper
+
     def step(self, segment: Segment) -> tuple[np.ndarray, np.ndarray]:
         """One step's samples (the simulator's path: one step through `block` was 40 % slower)."""
         if isinstance(segment, DynamicsSegment):
-            return self._stepper.step(*segment)
+            return self._dynamics().step(*segment)
         return self._light(segment.op, segment.excitation, segment.pair_radial_n_per_m, segment.first_sample,
                            segment.sample_count)
 
@@ -72,6 +80,7 @@ class RigVibration:
         if not segments:
             return NO_SAMPLES, NO_SAMPLES
         if not self.dynamics:
-            return self._light.segments(segments)
-        pieces = [self._stepper.step(*s) for s in segments]
+            return self._light.segments(cast("Sequence[LightSegment]", segments))
+        stepper = self._dynamics()
+        pieces = [stepper.step(*s) for s in segments]
         return np.concatenate([p[0] for p in pieces]), np.concatenate([p[1] for p in pieces])

@@ -182,6 +182,7 @@ def _read_batched(path: Path) -> dict[str, list[Key]]:
     """Every message of a bag by `BagReader.batches`, per topic, each payload also found at its
     stated file offset."""
     out: dict[str, list[Key]] = {}
+    files: dict[Path, bytes] = {}
     with BagReader(path) as bag:
         for batch in bag.batches():
             keys = out.setdefault(batch.topic, [])
@@ -189,8 +190,10 @@ def _read_batched(path: Path) -> dict[str, list[Key]]:
                 keys.append((batch.topic, int(batch.log_times_ns[i]), int(batch.publish_times_ns[i]),
                              int(batch.sequences[i]), bytes(payload)))
                 if batch.payload_offsets is not None:
+                    if batch.file not in files:
+                        files[batch.file] = batch.file.read_bytes()
                     at = int(batch.payload_offsets[i])
-                    assert batch.file.read_bytes()[at:at + len(payload)] == bytes(payload)
+                    assert files[batch.file][at:at + len(payload)] == bytes(payload)
     return out
 
 
