@@ -12,11 +12,19 @@ _domains = itertools.count(0)
 TEST_DOMAIN_IDS = range(10, 130)
 
 
+def _worker() -> tuple[int, int]:
+    """(this pytest-xdist worker's index, how many workers); (0, 1) without xdist."""
+    name = os.environ.get("PYTEST_XDIST_WORKER", "")   # gw0, gw1, …
+    count = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
+    return (int(name[2:]) % count if name.startswith("gw") else 0), count
+
+
 def unique_domain_id() -> int:
-    """A ROS_DOMAIN_ID no other test of this session uses (from TEST_DOMAIN_IDS, cycling from a
-    start derived from the pid)."""
-    ids = TEST_DOMAIN_IDS
-    return ids.start + (os.getpid() * 7 + next(_domains)) % len(ids)
+    """A ROS_DOMAIN_ID no other test of this session uses: each xdist worker has its own share of
+    TEST_DOMAIN_IDS, cycled from a start derived from the pid."""
+    index, count = _worker()
+    share = len(TEST_DOMAIN_IDS) // count
+    return TEST_DOMAIN_IDS.start + index * share + (os.getpid() * 7 + next(_domains)) % share
 
 
 @pytest.fixture

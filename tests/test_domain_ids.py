@@ -24,3 +24,14 @@ def test_test_and_benchmark_domains_are_disjoint_and_valid():
 
 def test_unique_domain_id_stays_in_the_test_range():
     assert all(unique_domain_id() in TEST_DOMAIN_IDS for _ in range(500))
+
+
+def test_each_xdist_worker_has_domains_of_its_own(monkeypatch):
+    monkeypatch.setenv("PYTEST_XDIST_WORKER_COUNT", "2")
+    drawn = {}
+    for worker in ("gw0", "gw1"):
+        monkeypatch.setenv("PYTEST_XDIST_WORKER", worker)
+        drawn[worker] = {unique_domain_id() for _ in range(300)}
+    assert not drawn["gw0"] & drawn["gw1"]
+    assert all(d in TEST_DOMAIN_IDS for ids in drawn.values() for d in ids)
+    assert min(len(ids) for ids in drawn.values()) == len(TEST_DOMAIN_IDS) // 2
