@@ -180,3 +180,18 @@ def _chunk_messages(reader: BagReader, chunk) -> list:
     file = reader._files[0]
     entry = next(e for e in file.index.entries if e.offset == chunk.chunk_start_offset)
     return file.load(entry)
+
+
+def test_files_that_overlap_in_time_are_merged_as_messages_would_be(tmp_path):
+    """Two .mcap files of one bag directory whose times interleave: reading them one after the
+    other would break each topic's order, so the batches come from the merged messages."""
+    first = _write(tmp_path / "one", [("/a", T0 + 2 * i * S) for i in range(20)])
+    second = _write(tmp_path / "two", [("/a", T0 + (2 * i + 1) * S) for i in range(20)])
+    bag = tmp_path / "bag"
+    bag.mkdir()
+    for k, source in enumerate((first, second)):
+        next(source.glob("*.mcap")).rename(bag / f"bag_{k}.mcap")
+    got, batches = _by_topic_batches(bag)
+    assert got == _by_topic_messages(bag)
+    stamps = [t for t, *_ in got["/a"]]
+    assert len(stamps) == 40 and stamps == sorted(stamps) and all(b.payload_offsets is None for b in batches)
