@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import fcntl
 import itertools
 import os
+import time
 
 import pytest
 
@@ -25,6 +27,49 @@ def unique_domain_id() -> int:
     index, count = _worker()
     share = len(TEST_DOMAIN_IDS) // count
     return TEST_DOMAIN_IDS.start + index * share + (os.getpid() * 7 + next(_domains)) % share
+
+
+ROS_GRAPH_DIRS = frozenset({"system", "nodes", "launch", "experiment"})
+"""Test directories whose modules start ROS graphs or nodes."""
+GRAPH_LOCK_WAIT_S = 1800.0
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """Note the modules that start ROS processes: by directory, or a test with a ROS fixture."""
+    tests = config.rootpath / "tests"
+    config.stash[_ROS_MODULES] = {item.path for item in items
+                                  if item.path.relative_to(tests).parts[0] in ROS_GRAPH_DIRS
+                                  or {"ros_env", "ros_probe"} & set(item.fixturenames)
+                                  or item.get_closest_marker("system")}
+
+
+_ROS_MODULES = pytest.StashKey[set]()
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _one_graph_at_a_time(request, tmp_path_factory):
+    """Under pytest-xdist, a module that starts ROS processes holds a lock shared by the workers for
+    all its tests and module fixtures: two graphs at once on two cores would pace each other off
+    the wall clock (the other worker meanwhile runs modules without ROS)."""
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if run is None or request.node.path not in request.config.stash.get(_ROS_MODULES, set()):
+        yield
+        return
+    shared = tmp_path_factory.getbasetemp().parent   # the workers' basetemps (popen-gwN) share it
+    with open(shared / f"ros-graphs-{run}.lock", "a+") as lock:
+        deadline = time.monotonic() + GRAPH_LOCK_WAIT_S
+        while True:
+            try:
+                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    pytest.fail(f"waited {GRAPH_LOCK_WAIT_S:g} s for the other worker's ROS graph tests")
+                time.sleep(0.2)   # the other worker's module holds the lock: poll it
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
 
 
 @pytest.fixture
