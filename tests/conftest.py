@@ -49,8 +49,9 @@ _ROS_MODULES = pytest.StashKey[set]()
 @pytest.fixture(scope="module", autouse=True)
 def _one_graph_at_a_time(request, tmp_path_factory):
     """Under pytest-xdist, a module that starts ROS processes holds a lock shared by the workers for
-    all its tests and module fixtures: two graphs at once on two cores would pace each other off
-    the wall clock (the other worker meanwhile runs modules without ROS)."""
+    all its tests and module fixtures, so one graph runs at a time as in a serial run (with two at
+    once, a clean-clone run failed the bridge node's 10 s subscription wait); the other worker
+    meanwhile runs modules without ROS."""
     run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
     if run is None or request.node.path not in request.config.stash.get(_ROS_MODULES, set()):
         yield
