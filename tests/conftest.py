@@ -5,7 +5,7 @@ from __future__ import annotations
 import fcntl
 import itertools
 import os
-import time
+import threading
 
 import pytest
 
@@ -58,15 +58,11 @@ def _one_graph_at_a_time(request, tmp_path_factory):
         return
     shared = tmp_path_factory.getbasetemp().parent   # the workers' basetemps (popen-gwN) share it
     with open(shared / f"ros-graphs-{run}.lock", "a+") as lock:
-        deadline = time.monotonic() + GRAPH_LOCK_WAIT_S
-        while True:
-            try:
-                fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                break
-            except BlockingIOError:
-                if time.monotonic() > deadline:
-                    pytest.fail(f"waited {GRAPH_LOCK_WAIT_S:g} s for the other worker's ROS graph tests")
-                time.sleep(0.2)   # the other worker's module holds the lock: poll it
+        taker = threading.Thread(target=fcntl.flock, args=(lock, fcntl.LOCK_EX), daemon=True)
+        taker.start()   # a blocking flock, waited for with a timeout (the lock is the open file's)
+        taker.join(GRAPH_LOCK_WAIT_S)
+        if taker.is_alive():
+            pytest.fail(f"waited {GRAPH_LOCK_WAIT_S:g} s for the other worker's ROS graph tests")
         try:
             yield
         finally:

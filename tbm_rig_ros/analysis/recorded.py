@@ -292,7 +292,7 @@ class _TopicReader:
         self._fields = {PLC: PLC_FIELDS, BEARING: BEARING_FIELDS, TEMPERATURE: ("temperature",)}.get(type_name, ())
         self._accel: _AccelReader | None = _AccelReader(topic) if type_name == ACCEL else None
         self._pending: list = []                 # payloads (bytes or memoryview)
-        self._pending_at: list[int] = []         # each one's byte offset in `_pending_file`, -1 if none
+        self._pending_at: list[np.ndarray] = []  # per batch: its payloads' offsets in `_pending_file`, -1: none
         self._pending_file: Path | None = None
         self._pending_batches = 0                # batches (chunks) the pending payloads keep in memory
         self._pending_rows: list[tuple] = []     # values read one message at a time, not yet stored
@@ -313,7 +313,7 @@ class _TopicReader:
             self.flush()
         self._pending.extend(batch.payloads)
         at = batch.payload_offsets
-        self._pending_at.extend(at.tolist() if at is not None and batch.file is not None else [-1] * len(batch))
+        self._pending_at.append(at if at is not None and batch.file is not None else np.full(len(batch), -1))
         self._pending_file = batch.file
         self._pending_batches += 1
         if len(self._pending) >= BATCH or self._pending_batches >= PENDING_BATCHES:
@@ -332,7 +332,8 @@ class _TopicReader:
     def flush(self) -> None:
         """Read the pending payloads, run by run of equal length."""
         pending, self._pending = self._pending, []
-        at, self._pending_at = np.array(self._pending_at, dtype=np.int64), []
+        at = np.concatenate(self._pending_at).astype(np.int64) if self._pending_at else np.empty(0, np.int64)
+        self._pending_at = []
         self._pending_batches = 0
         if not pending:
             return
@@ -435,14 +436,14 @@ class _TopicReader:
 
 
 class _AccelReader:
-    """An AccelBlock topic: block heads in memory, samples spilled (`accel_store`)."""
+    """An AccelBlock topic: block heads in memory, samples left in the bag or spilled (`sample_store`)."""
 
     def __init__(self, topic: str) -> None:
         self.topic = topic
         self.sizes: list[np.ndarray] = []
         self.first = None   # (sensor_id, frame_id) of the first block
         self.rates: set[float] = set()
-        self.spill = SampleWriter()
+        self.samples = SampleWriter()
 
     def add_rows(self, run: list, topic: _TopicReader, file: Path | None, at: np.ndarray) -> bool:
         """Many blocks of one length at once (their samples left where they are in `file` at
@@ -455,7 +456,7 @@ class _AccelReader:
             self.first = (head.sensor_id, head.frame_id)
         self.rates.update(np.unique(parsed.sample_rates_hz).tolist())
         self.sizes.append(np.full(len(parsed.stamps_ns), parsed.count, dtype=np.int64))
-        self.spill.append_rows(parsed, file, at if file is not None else None)
+        self.samples.append_rows(parsed, file, at)
         topic.add_accel_columns(parsed.stamps_ns, parsed.sequences)
         return True
 
@@ -466,14 +467,14 @@ class _AccelReader:
         self.first = self.first or (head.sensor_id, head.frame_id)
         self.rates.add(head.sample_rate_hz)
         self.sizes.append(np.array([head.count], dtype=np.int64))
-        self.spill.append_payload(raw.data, head)
+        self.samples.append_payload(raw.data, head)
         return head.stamp_ns, head.sequence
 
     def _add_decoded(self, msg) -> tuple[int, int]:
         self.first = self.first or (msg.sensor_id, msg.header.frame_id)
         self.rates.add(float(msg.sample_rate_hz))
         self.sizes.append(np.array([len(msg.samples_mps2)], dtype=np.int64))
-        self.spill.append(np.asarray(msg.samples_mps2, dtype=np.float32))
+        self.samples.append(np.asarray(msg.samples_mps2, dtype=np.float32))
         return _stamp_ns(msg), int(msg.sequence)
 
     def series(self, stamps: np.ndarray, sequences: np.ndarray) -> AccelSeries:
@@ -482,7 +483,7 @@ class _AccelReader:
         sensor_id, frame_id = self.first
         sizes = np.concatenate(self.sizes) if self.sizes else np.empty(0, dtype=np.int64)
         return AccelSeries(self.topic, sensor_id, frame_id, next(iter(self.rates)), stamps, sequences,
-                           sizes, self.spill.finish())
+                           sizes, self.samples.finish())
 
 
 def _stamp_ns(msg) -> int:

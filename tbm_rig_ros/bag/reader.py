@@ -336,7 +336,7 @@ def _grouped_raw(messages: Iterator[RawMessage]) -> Iterator[MessageBatch]:
     tagged = ((Message(channel_id=ids.setdefault(m.topic, len(ids)), sequence=m.sequence, log_time=m.log_time_ns,
                        publish_time=m.publish_time_ns, data=m.data), False) for m in messages)
     for batch in grouped(tagged):
-        yield replace(batch, topic=next(t for t, i in ids.items() if i == batch.channel_id))
+        yield replace(batch, topic=list(ids)[batch.channel_id])   # ids are 0, 1, … in insertion order
 
 
 def _file_info(file: McapFile) -> FileInfo:
