@@ -60,6 +60,11 @@ DATA_QOS = Qos(depth=1000)
 CLOCK_QOS = DATA_QOS
 # Status (/diagnostics): reliable and shallow.
 STATUS_QOS = Qos(depth=10)
+# The end-of-run reports (`transport.end_of_run`): reliable and transient-local, so that a report
+# sent before its reader matched still arrives. Every node's report shares the recorder's one
+# keyless reader history, so the depth bounds the nodes reporting at once (a reader of depth 1
+# kept only the last of six reports, measured).
+REPORT_QOS = Qos(depth=1000, durability="transient_local")
 
 # --- topics ---------------------------------------------------------------------------------
 
@@ -72,6 +77,8 @@ DIAGNOSTICS = "/diagnostics"
 ACCEL = "/rig/sensors/{name}/accel"              # {name}: the accelerometer node's name
 TEMPERATURE = "/rig/sensors/{name}/temperature"  # {name}: the probe node's name
 BODY_PROBE = "thermo_body"  # the probe node whose temperature the PLC's interlock reads
+PUBLISHED_REPORT = "/recording/published"  # each node's published counts at the end of a run
+TAKEN_REPORT = "/recording/taken"          # the recorder's answer: each node's messages all taken
 
 
 def accel_topic(sensor_name: str) -> str:
@@ -132,6 +139,8 @@ TOPICS: Mapping[str, Topic] = MappingProxyType({t.name: t for t in (
     Topic(ACCEL, "tbm_rig_msgs/msg/AccelBlock"),
     Topic(TEMPERATURE, "sensor_msgs/msg/Temperature"),
     Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", STATUS_QOS),
+    Topic(PUBLISHED_REPORT, "diagnostic_msgs/msg/DiagnosticArray", REPORT_QOS),
+    Topic(TAKEN_REPORT, "diagnostic_msgs/msg/DiagnosticArray", REPORT_QOS),
 )})
 
 # --- who publishes and reads what -----------------------------------------------------------

@@ -10,7 +10,11 @@ Supervision runs in background threads from ``start()`` on, whether or not anyon
 - an exit after we signalled the node (``stop``, ``shutdown``, ``interrupt``) is never a failure.
 
 Stopping sends SIGINT to the node's process group, then SIGTERM after ``sigint_grace_s``, then
-SIGKILL after ``sigterm_grace_s``. Every child is reaped before ``shutdown()`` returns.
+SIGKILL after ``sigterm_grace_s``. Every child is reaped before ``shutdown()`` returns. SIGINT
+goes to every node at once: the ordered end of a run (`transport.end_of_run`) is between the
+nodes, and bounded below the SIGINT grace.
+
+In a graph with a recorder every publishing node gets its start gate (`launch.gates`).
 """
 from __future__ import annotations
 
@@ -28,6 +32,7 @@ from typing import TextIO
 
 from .command import node_command
 from .errors import LaunchError, NodeStartError
+from .gates import with_start_gates
 from .graph import GraphSpec, NodeSpec
 from .output import PrefixedSink, Tail
 from .process import NodeProcess
@@ -97,6 +102,7 @@ class Launcher:
         sigint_grace_s: float = 5.0,
         sigterm_grace_s: float = 3.0,
     ) -> None:
+        graph = with_start_gates(graph)
         grace = {"sigint_grace_s": sigint_grace_s, "sigterm_grace_s": sigterm_grace_s}
         for arg, value in grace.items():
             if not 0 <= value < float("inf"):

@@ -7,6 +7,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import TextIO
 
+from tbm_rig_ros import contract
+
 from .errors import LaunchError
 from .graph import GraphSpec
 from .launcher import Launcher
@@ -24,7 +26,9 @@ def run_graph(
     """Start ``graph``, supervise it until it ends or is interrupted; the exit code to report.
 
     SIGINT, SIGTERM or SIGHUP start a graceful shutdown; a second one sends SIGTERM to the
-    nodes at once, a third SIGKILL. Exits caused by that shutdown count as clean (0).
+    nodes at once, a third SIGKILL. Exits caused by that shutdown count as clean (0), except a
+    recorder's: it exits non-zero when its bag is not complete (a message received and not
+    written, or published and missing), and so does this.
     """
     launcher = Launcher(
         graph, sink=sink, sigint_grace_s=sigint_grace_s, sigterm_grace_s=sigterm_grace_s
@@ -34,7 +38,18 @@ def run_graph(
             launcher.start()
         except LaunchError:
             return 1
-        return launcher.wait()
+        code = launcher.wait()
+    return max(code, _recorders_result(launcher))
+
+
+def _recorders_result(launcher: Launcher) -> int:
+    """1 (and a line naming it) if a recorder exited non-zero: its bag is not complete."""
+    failed = {name: rc for name, rc in launcher.returncodes.items()
+              if rc and contract.role(launcher.graph.node(name).module).records}
+    for name, rc in failed.items():
+        print(f"[launcher] recorder {name!r} exited with code {rc}: its bag is not complete "
+              "(its last lines name what is missing)", flush=True)
+    return 1 if failed else 0
 
 
 @contextmanager

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 from tbm_rig_ros import contract
 
+from .gates import recorders_of, with_start_gates
 from .graph import GraphSpec, NodeSpec
 
 __all__ = ["SplitGraph", "split_graph", "start_gate"]
@@ -106,7 +107,7 @@ def split_graph(graph: GraphSpec, only: Iterable[str], env: Mapping[str, str]) -
     """The nodes of ``graph`` named in ``only``, the simulator among them gated on every reader
     of the whole graph (in sim time, unless the graph sets its gate); ``GraphError`` for a name
     the graph does not have. ``env``: the environment the nodes inherit (discovery settings)."""
-    here = graph.only(only)
+    here = with_start_gates(graph.only(only), graph)
     if _sim_time(graph):
         gate = start_gate(graph)
         nodes = tuple(_gated(node, gate) for node in here.nodes)
@@ -116,16 +117,8 @@ def split_graph(graph: GraphSpec, only: Iterable[str], env: Mapping[str, str]) -
 
 def start_gate(graph: GraphSpec) -> dict[str, int]:
     """How many nodes of the whole graph read each topic of the start gate (recorders too)."""
-    return {name: len(contract.readers(graph.nodes, topic)) + _recorders_of(graph, topic)
+    return {name: len(contract.readers(graph.nodes, topic)) + recorders_of(graph, topic)
             for name, topic in START_GATE.items()}
-
-
-def _recorders_of(graph: GraphSpec, topic: str) -> int:
-    def records(node: NodeSpec) -> bool:
-        topics = node.parameters.get("topics")
-        listed = isinstance(topics, list) and topic in topics
-        return listed or node.parameters.get("all_topics") is True
-    return sum(1 for node in graph.nodes if contract.role(node.module).records and records(node))
 
 
 def _gated(node: NodeSpec, gate: Mapping[str, int]) -> NodeSpec:

@@ -29,7 +29,8 @@ from tbm_rig_ros.model.structure import load_structure_file
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
-from tbm_rig_ros.nodes.runtime import Counted, ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
 
 
 def _check_vibration_model(value: str) -> None:
@@ -96,6 +97,7 @@ class BearingSimNode(Node):
     def __init__(self) -> None:
         super().__init__("bearing_sim")
         p = self.params = Parameters(self, SPECS)
+        self.publications = Publications(self)
         self.step_ns = round(p["step_sec"] * 1e9)
         base = RigParameters(sample_rate_hz=p["sample_rate_hz"], seed=p["seed"])
         self.model = RigModel(self._rig_parameters(base),
@@ -110,10 +112,10 @@ class BearingSimNode(Node):
         self._reset_wait()
         self.pace_origin: tuple[float, int] | None = None
         # no /clock publisher at all in wall-clock (HIL) runs: an empty /clock would be recorded
-        self.clock_pub = self.create_publisher(Clock, contract.CLOCK, CLOCK_QOS) \
+        self.clock_pub = self.publications.counted(self.create_publisher(Clock, contract.CLOCK, CLOCK_QOS)) \
             if p["publish_clock"] else None
-        self.state_pub = Counted(self.create_publisher(BearingState, contract.in_node_namespace(contract.BEARING_STATE), DATA_QOS))
-        self.vib_pub = Counted(self.create_publisher(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), DATA_QOS))
+        self.state_pub = self.publications.counted(self.create_publisher(BearingState, contract.in_node_namespace(contract.BEARING_STATE), DATA_QOS))
+        self.vib_pub = self.publications.counted(self.create_publisher(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), DATA_QOS))
         self.create_subscription(PlcState, contract.in_node_namespace(contract.PLC_STATE), self._on_plc, DATA_QOS)
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/stop", self._srv_stop)

@@ -16,7 +16,8 @@ from tbm_rig_msgs.msg import AccelBlock, VibrationBlock
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import DATA_QOS
-from tbm_rig_ros.nodes.runtime import Counted, ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
 from tbm_rig_ros.sensors import Dh5980, Dh5980Config, SensorConfigError
 
 CHANNELS = {"seat_x": "seat_x_mps2", "disc_y": "disc_y_mps2"}
@@ -50,10 +51,11 @@ class Dh5980Node(Node):
     def __init__(self) -> None:
         super().__init__("dh5980")
         self.params = p = Parameters(self, SPECS)
+        self.publications = Publications(self)
         self.field = CHANNELS[p["channel"]]
         self.sensor: Dh5980 | None = None
         topic = p["output_topic"] or contract.in_node_namespace(contract.accel_topic(self.get_name()))
-        self.pub = Counted(self.create_publisher(AccelBlock, topic, DATA_QOS))
+        self.pub = self.publications.counted(self.create_publisher(AccelBlock, topic, DATA_QOS))
         self.create_subscription(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), self._on_block,
                                  DATA_QOS)
         self.lost = 0

@@ -36,7 +36,8 @@ from tbm_rig_msgs.srv import RunProgram
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
-from tbm_rig_ros.nodes.runtime import Counted, ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
 from tbm_rig_ros.plc import PlcInputError, PlcLogic, PlcSnapshot, ProbeWatch, RigLimits, parse_program
 from tbm_rig_ros.plc.lead import LEAD_TICKS_MAX, Lead
 from tbm_rig_ros.plc.logic import Ramps
@@ -89,6 +90,7 @@ class PlcNode(Node):
     def __init__(self) -> None:
         super().__init__("plc")
         self.params = Parameters(self, _specs(), on_change=self._param_changed)
+        self.publications = Publications(self)
         p = self.params
         ramps = Ramps(thrust_n_per_s=p["thrust_ramp_n_per_s"], speed_rpm_per_s=p["speed_ramp_rpm_per_s"],
                       estop_thrust_n_per_s=p["estop_thrust_ramp_n_per_s"])
@@ -106,7 +108,7 @@ class PlcNode(Node):
         self._last_tick_ns: int | None = None
         self._probe_gate_waived = False           # a lagging probe waited for once: the age judges it
         self._hold_judged_ns: int | None = None   # with a lead: the clock a held tick's probe is judged at
-        self.pub = Counted(self.create_publisher(PlcState, contract.in_node_namespace(contract.PLC_STATE), DATA_QOS))
+        self.pub = self.publications.counted(self.create_publisher(PlcState, contract.in_node_namespace(contract.PLC_STATE), DATA_QOS))
         self.probe_sub = self.create_subscription(Temperature, p["temperature_topic"],
                                                   self._on_temperature, DATA_QOS)
         for name, command in (("start", self.logic.start), ("stop", self.logic.stop),

@@ -69,6 +69,17 @@ def _loaded_library(name: str) -> ctypes.CDLL:
     return ctypes.CDLL(found)
 
 
+def _rmw_library() -> ctypes.CDLL:
+    """The rmw rcl calls: the dispatcher where there is one, else Fast DDS's (this venv's rcl
+    links librmw_fastrtps_cpp directly)."""
+    for name in ("rmw_implementation", "rmw_fastrtps_cpp"):
+        try:
+            return _loaded_library(name)
+        except OSError:
+            continue
+    raise OSError("neither librmw_implementation.so nor librmw_fastrtps_cpp.so is loaded")
+
+
 class _Rcl:
     """The four C functions used, with their signatures."""
 
@@ -87,6 +98,12 @@ class _Rcl:
         self.array_fini = rcutils.rcutils_uint8_array_fini
         self.array_fini.argtypes = [ctypes.POINTER(_SerializedMessage)]
         self.reset_error = rcutils.rcutils_reset_error
+        self.publisher_rmw_handle = rcl.rcl_publisher_get_rmw_handle
+        self.publisher_rmw_handle.argtypes = [ctypes.c_void_p]
+        self.publisher_rmw_handle.restype = ctypes.c_void_p
+        self.gid_for_publisher = _rmw_library().rmw_get_gid_for_publisher
+        self.gid_for_publisher.argtypes = [ctypes.c_void_p, ctypes.POINTER(_Gid)]
+        self.gid_for_publisher.restype = ctypes.c_int
 
 
 _RCL: _Rcl | None = None
@@ -97,6 +114,18 @@ def _rcl() -> _Rcl:
     if _RCL is None:
         _RCL = _Rcl()
     return _RCL
+
+
+def publisher_gid(publisher) -> bytes:
+    """The GID of an rclpy publisher's DDS writer, as the recorder's takes report it
+    (`rcl_publisher_get_rmw_handle`, `rmw_get_gid_for_publisher`)."""
+    rcl, gid = _rcl(), _Gid()
+    with publisher.handle:
+        rmw_handle = rcl.publisher_rmw_handle(publisher.handle.pointer)
+        if not rmw_handle or rcl.gid_for_publisher(rmw_handle, ctypes.byref(gid)) != RCL_RET_OK:
+            rcl.reset_error()
+            raise NodeError(f"no GID for the publisher of {publisher.topic_name}")
+    return bytes(gid.data)
 
 
 class SerializedTaker:

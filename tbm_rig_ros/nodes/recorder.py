@@ -20,9 +20,15 @@ flush_period_sec of wall time has passed since the last flush with data pending,
 loses at most ≈ flush_period_sec × (1 + 1/FLUSH_TICKS) of data plus one drain, whatever the
 traffic. Chunks end at 768 KiB (BagWriter's default).
 
-Stopping. SIGINT/SIGTERM end the spin between callbacks (`runtime.run_node`); then every
-subscription is drained once more, the counts go into the bag and the bag is closed. The exit
-code is 0 only if every message received was written.
+Stopping. SIGINT/SIGTERM end the spin between callbacks (`runtime.run_node`). Then the ordered
+stop (`transport.end_of_run`): the recorder keeps taking until every node that reports its
+counts on `contract.PUBLISHED_REPORT` has reported and each of its writers' last sequence is
+taken (or the node has left the graph, or `END_WAIT_S` has passed), and answers each node on
+`contract.TAKEN_REPORT` (also while running, for a node that stops before the recorder). Then
+every subscription is drained once more, the counts go into the bag (published, published
+before recording, missing, nodes that did not report), and the bag is closed. The exit code is
+0 only if every message received was written and none that was reported published is missing;
+a missing message is named with its topic and count.
 
 Executor: SingleThreadedExecutor. rclpy Jazzy's experimental EventsExecutor (PyPI wheels) never
 fired our timers (steady, system or ROS clock) and ignored SIGINT/SIGTERM, so discovery of late
@@ -51,6 +57,8 @@ from tbm_rig_ros.nodes.rcl_take import SerializedTaker
 from tbm_rig_ros.nodes.runtime import message_class, run_node
 from tbm_rig_ros.transport import selection as sel
 from tbm_rig_ros.transport.accounting import TopicCounts, accounting_custom_data, summary_table
+from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PublisherReport, RecordingLedger,
+                                              published_custom_data)
 
 
 DRAIN_MAX = 256  # messages taken per turn before timers and other topics get a turn
@@ -133,6 +141,12 @@ class RecorderNode(Node):
         self.create_timer(p["flush_period_sec"] / FLUSH_TICKS, self._flush_if_due, clock=wall)
         self.diag_pub = self.create_publisher(DiagnosticArray, contract.DIAGNOSTICS, STATUS_QOS)
         self.create_timer(p["diagnostics_period_sec"], self._publish_diagnostics, clock=wall)
+        self.ledger = RecordingLedger()
+        self.answered: dict[str, str] = {}
+        self.end_wait_s = 0.0
+        report_qos = rclpy_qos(contract.REPORT_QOS)
+        self.taken_pub = self.create_publisher(DiagnosticArray, contract.TAKEN_REPORT, report_qos)
+        self.create_subscription(DiagnosticArray, contract.PUBLISHED_REPORT, self._on_report, report_qos)
         self._discover()
         self.get_logger().info(f"recording to {self.output}")
 
@@ -147,6 +161,59 @@ class RecorderNode(Node):
             if not publishers:
                 continue
             self._subscribe(topic, types[0], publishers)
+        self._learn_writers()
+
+    def _learn_writers(self) -> None:
+        """Which node owns each writer (GID) of the recorded topics, from the graph."""
+        for topic in self.subscriptions_by_topic:
+            for info in self.get_publishers_info_by_topic(topic):
+                self.ledger.on_writer(topic, bytes(info.endpoint_gid), _node_name(info))
+
+    def _reporting_nodes(self) -> set[str]:
+        """The nodes in the graph that will report their counts (a writer on PUBLISHED_REPORT)."""
+        return {_node_name(info) for info in self.get_publishers_info_by_topic(contract.PUBLISHED_REPORT)}
+
+    def _on_report(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            try:
+                report = PublisherReport.from_pairs(status.name, ((kv.key, kv.value) for kv in status.values))
+            except ValueError as exc:
+                self.get_logger().error(f"end-of-run report refused: {exc}")
+                continue
+            self.ledger.on_report(report)
+        self._learn_writers()
+        self._answer(final=False)
+
+    def _answer(self, final: bool) -> None:
+        """Tell each reported node its verdict once all is taken (`final`: every reported node)."""
+        changed = False
+        for node, verdict in self.ledger.verdicts(self.counts).items():
+            if (verdict.complete or final) and self.answered.get(node) != verdict.line():
+                self.answered[node] = verdict.line()
+                changed = True
+        if changed:
+            msg = DiagnosticArray()
+            msg.header.stamp = self.get_clock().now().to_msg()
+            msg.status = [DiagnosticStatus(name=n, message=line,
+                                           level=DiagnosticStatus.OK if line.startswith("all") else DiagnosticStatus.WARN)
+                          for n, line in sorted(self.answered.items())]
+            self.taken_pub.publish(msg)
+
+    def _pending(self) -> set[str]:
+        """Reporting nodes still in the graph whose report or last messages have not come."""
+        verdicts = self.ledger.verdicts(self.counts)
+        return {node for node in self._reporting_nodes()
+                if node not in verdicts or not verdicts[node].complete}
+
+    def finish(self, spin_once) -> None:
+        """The ordered stop: take until every reporting node's counts are in (at most END_WAIT_S)."""
+        started = time.monotonic()
+        self._discover()
+        while self._pending() and time.monotonic() - started < END_WAIT_S:
+            spin_once(0.02)
+            self._learn_writers()
+            self._answer(final=False)
+        self.end_wait_s = time.monotonic() - started
 
     def _subscribe(self, topic: str, type_name: str, publishers) -> None:
         offered = bag_qos_profiles(publishers)
@@ -174,6 +241,8 @@ class RecorderNode(Node):
             batch.append((data, now_ns(), source_ns, sequence % _UINT32))
         if not batch:
             return
+        if len(self.answered) < len(self.ledger.reports):
+            self._answer(final=False)
         try:
             counts.written += self.writer.write_many(topic, batch)
         except PartialWrite as exc:
@@ -238,7 +307,11 @@ class RecorderNode(Node):
             depth = self.subscriptions_by_topic[topic].qos_profile.depth
             self._drain(topic, taker, max(depth, DRAIN_MAX))
             taker.close()
+        verdicts = self.ledger.verdicts(self.counts)
+        unreported = self.ledger.unreported(self.counts, ignore=REPORT_TOPICS)
+        self._answer(final=True)
         self.writer.update_custom_data(accounting_custom_data(self.counts))
+        self.writer.update_custom_data(published_custom_data(verdicts, unreported))
         self.writer.update_custom_data(
             {"recorder.max_unflushed_age_ms": f"{self.writer.max_unflushed_age_ns / 1e6:.1f}"})
         try:
@@ -253,7 +326,37 @@ class RecorderNode(Node):
         print(f"bag closed: {self.output}\n{summary_table(self.counts)}", flush=True)
         if unwritten:
             print(f"recorder: {unwritten} messages received but not written", flush=True)
-        return 1 if unwritten else 0
+        missing = _say_missing(verdicts, unreported, self.end_wait_s)
+        return 1 if unwritten or missing else 0
+
+
+REPORT_TOPICS = (contract.PUBLISHED_REPORT, contract.TAKEN_REPORT)
+
+
+def _node_name(info) -> str:
+    """The fully qualified name of a graph endpoint's node."""
+    return info.node_namespace.rstrip("/") + "/" + info.node_name
+
+
+def _say_missing(verdicts, unreported, end_wait_s: float) -> int:
+    """Print the end-of-run check: what is missing (named), what was published before recording,
+    which nodes did not report. The number of missing messages."""
+    missing = 0
+    for node, v in verdicts.items():
+        for topic, n in sorted(v.missing.items()):
+            if n:
+                missing += n
+                print(f"recorder: missing {topic}: {n} of {v.published[topic]} messages {node} "
+                      "published are not in the bag", flush=True)
+        for topic, n in sorted(v.before_recording.items()):
+            if n:
+                print(f"recorder: {topic}: published before recording: {n} ({node})", flush=True)
+    for topic, nodes in unreported.items():
+        print(f"recorder: {topic}: publisher(s) that did not report their counts: "
+              f"{', '.join(nodes)}", flush=True)
+    print(f"recorder: end of run: {len(verdicts)} nodes reported, {missing} messages missing "
+          f"(ordered stop {end_wait_s:.2f} s)", flush=True)
+    return missing
 
 
 def _never_called(data: bytes) -> None:

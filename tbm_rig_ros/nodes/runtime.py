@@ -5,9 +5,11 @@ which raises KeyboardInterrupt at whatever line runs next: inside a subscription
 a bag write and its count, or inside a flush. Our nodes therefore install no rclpy handler. A
 SIGINT or SIGTERM only sets a stop flag, which the spin loop reads between callbacks (at least
 every SPIN_SLICE_S: Python runs a signal handler only once the executor's wait returns), so a
-callback always runs to its end. Then the node's
-`close()` runs (the recorder drains and finalises its bag) and the process exits with
-`close()`'s code. A second signal during close is ignored: close is short and must finish.
+callback always runs to its end. Then comes the ordered stop (`nodes.publications`: the
+counted publishers stop, report their counts and wait for the recorder's answer; the recorder
+waits for every report and last sequence), the node's `close()` (the recorder finalises its
+bag) and the process exits with `close()`'s code. A second signal during the stop or close is
+ignored: both are bounded and must finish.
 
 Executor. rclpy's SingleThreadedExecutor rebuilds its wait set in Python on every spin: measured
 on the temperature test, 50-70 % of each node's CPU went there, and the PLC-simulator round trip
@@ -21,11 +23,9 @@ from __future__ import annotations
 
 import signal
 import sys
-import time
 from typing import Callable, Protocol
 
 import rclpy
-from rclpy.duration import Duration
 from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -81,6 +81,8 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None,
     except ExternalShutdownException:
         pass
     finally:
+        _ignore_signals()
+        _finish(node, executor)
         code = _close(node)
         if executor is not None:  # else its __del__ meets a shut-down context at exit
             executor.shutdown()
@@ -95,60 +97,41 @@ def _spin(node: Node, executor: Executor, stop: StopFlag) -> None:
         executor.spin_once(timeout_sec=SPIN_SLICE_S)
 
 
+def _ignore_signals() -> None:
+    """From the stop on: the ordered stop and close are bounded and must finish."""
+    for number in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(number, signal.SIG_IGN)
+
+
+class Finishing(Protocol):
+    def finish(self, spin_once: Callable[[float], None]) -> None: ...
+
+
+def _finish(node: Node | None, executor: Executor | None) -> None:
+    """The ordered stop (`nodes.publications`): the node's counted publishers, then the node
+    itself (the recorder), each with `spin_once(timeout_s)` to keep serving while they wait."""
+    if node is None or executor is None:
+        return
+
+    def spin_once(timeout_s: float) -> None:
+        executor.spin_once(timeout_sec=timeout_s)
+
+    parts: list[Finishing] = [p for p in (getattr(node, "publications", None), node)
+                              if callable(getattr(p, "finish", None))]
+    for part in parts:
+        try:
+            part.finish(spin_once)
+        except ExternalShutdownException:
+            return
+
+
 def _close(node: Node | None) -> int:
     if node is None:
         return 0
-    for number in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(number, signal.SIG_IGN)
     close = getattr(node, "close", None)
     code = close() if close is not None else None
-    _finish_publishing(node)
     node.destroy_node()
     return int(code or 0)
-
-
-class Counted:
-    """A publisher that counts what it publishes: at shutdown `run_node` logs one line per
-    counted publisher, ``published /rig/plc/state: 1234 messages`` (`PUBLISHED_LINE`), so that a
-    recording can be checked against what was sent. Sequence gaps cannot show a lost tail (a
-    stream that stalls and never resumes has none); this count can."""
-
-    def __init__(self, publisher) -> None:
-        self._publisher = publisher
-        self.count = 0
-        _COUNTED.append(self)
-
-    def publish(self, msg) -> None:
-        self._publisher.publish(msg)
-        self.count += 1
-
-    def __getattr__(self, name: str):
-        return getattr(self._publisher, name)
-
-
-_COUNTED: list[Counted] = []
-PUBLISHED_LINE = "published {topic}: {count} messages"
-ACK_WAIT_S = 1.0
-"""At shutdown, how long a node waits in all for the reliable readers of its counted publishers
-to acknowledge what it sent (`Publisher.wait_for_all_acked`), well below the launcher's 5 s SIGINT
-grace. Without the wait the last messages published before the node stops can die with its
-DataWriter. It narrows, but does not close, a loss seen in tests/system/test_many_rigs.py runs on
-a loaded machine: with the publishers stopped before the recorder, the bag held 2–71 fewer
-messages of a topic than its publisher logged, with every message acknowledged and no gap (a
-lost tail leaves none). The cause is not found (README: Many rigs)."""
-
-
-def _finish_publishing(node: Node) -> None:
-    """Wait for each counted publisher's readers to acknowledge, then log its count."""
-    deadline = time.monotonic() + ACK_WAIT_S
-    for publisher in _COUNTED:
-        try:
-            left_s = max(0.0, deadline - time.monotonic())
-            acked = publisher.wait_for_all_acked(Duration(nanoseconds=int(left_s * 1e9)))
-        except Exception:  # noqa: BLE001 - the context is already shut down: nothing to wait for
-            acked = False
-        line = PUBLISHED_LINE.format(topic=publisher.topic_name, count=publisher.count)
-        node.get_logger().info(line if acked else f"{line} (not all acknowledged within {ACK_WAIT_S:g} s: the last may be lost)")
 
 
 def stamp_to_ns(stamp) -> int:

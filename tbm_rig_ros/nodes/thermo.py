@@ -14,7 +14,8 @@ from tbm_rig_msgs.msg import BearingState
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import DATA_QOS
-from tbm_rig_ros.nodes.runtime import Counted, ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
 from tbm_rig_ros.sensors import ThermoConfig, ThermoProbe
 
 SPECS = [
@@ -31,12 +32,13 @@ class ThermoNode(Node):
     def __init__(self) -> None:
         super().__init__("thermo_body")
         p = self.params = Parameters(self, SPECS)
+        self.publications = Publications(self)
         self.probe = ThermoProbe(ThermoConfig(
             sample_period_s=p["sample_period_sec"], time_constant_s=p["time_constant_sec"],
             noise_rms_c=p["noise_rms_c"], resolution_c=p["resolution_c"], seed=p["seed"]))
         self.variance = p["noise_rms_c"] ** 2
         topic = p["output_topic"] or contract.in_node_namespace(contract.temperature_topic(self.get_name()))
-        self.pub = Counted(self.create_publisher(Temperature, topic, DATA_QOS))
+        self.pub = self.publications.counted(self.create_publisher(Temperature, topic, DATA_QOS))
         self.create_subscription(BearingState, contract.in_node_namespace(contract.BEARING_STATE), self._on_state,
                                  DATA_QOS)
 

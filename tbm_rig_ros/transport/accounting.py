@@ -22,16 +22,23 @@ class TopicCounts:
     written: int = 0
     lost: int = 0
     last_sequence_by_publisher: dict[bytes, int] = field(default_factory=dict)
+    first_sequence_by_publisher: dict[bytes, int] = field(default_factory=dict)
+    lost_by_publisher: dict[bytes, int] = field(default_factory=dict)
 
     def on_received(self, publisher_gid: bytes, sequence: int) -> None:
         """Count one message taken from DDS, and the loss its sequence number reveals."""
         self.received += 1
         if sequence == SEQUENCE_UNSUPPORTED:
             self.last_sequence_by_publisher.setdefault(publisher_gid, SEQUENCE_UNSUPPORTED)
+            self.first_sequence_by_publisher.setdefault(publisher_gid, SEQUENCE_UNSUPPORTED)
             return
         last = self.last_sequence_by_publisher.get(publisher_gid)
-        if last is not None and last != SEQUENCE_UNSUPPORTED and sequence > last + 1:
+        if last is None:
+            self.first_sequence_by_publisher[publisher_gid] = sequence
+        elif last != SEQUENCE_UNSUPPORTED and sequence > last + 1:
             self.lost += sequence - last - 1
+            self.lost_by_publisher[publisher_gid] = self.lost_by_publisher.get(publisher_gid, 0) \
+                + sequence - last - 1
         if last is None or sequence > last:
             self.last_sequence_by_publisher[publisher_gid] = sequence
 

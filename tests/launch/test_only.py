@@ -7,6 +7,7 @@ import pytest
 
 from tbm_rig_ros import cli, contract
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
+from tbm_rig_ros.launch.gates import GATE_PARAMETER
 from tbm_rig_ros.launch import GraphError, GraphSpec, load_graph, split_graph, wall_clock
 from tbm_rig_ros.launch.__main__ import main as launch_main
 from tbm_rig_ros.launch.split import start_gate
@@ -49,8 +50,25 @@ def test_a_split_keeps_sim_time(rig: GraphSpec) -> None:
     for names in (HOST_A, HOST_B):
         here = split_graph(rig, names, SUBNET).graph
         assert here.parameters == rig.parameters and here.parameters["use_sim_time"] is True
-        assert {n.name: n.parameters for n in here.nodes if n.module != contract.BEARING_SIM} == \
+        assert {n.name: _without_gate(n.parameters) for n in here.nodes if n.module != contract.BEARING_SIM} == \
             {n.name: n.parameters for n in rig.only(names).nodes if n.module != contract.BEARING_SIM}
+
+
+def _without_gate(parameters):
+    return {k: v for k, v in parameters.items() if k != GATE_PARAMETER}
+
+
+def test_each_publisher_of_a_split_waits_for_its_readers_in_the_whole_graph(rig: GraphSpec) -> None:
+    here = {n.name: n.parameters.get(GATE_PARAMETER) for n in split_graph(rig, HOST_B, SUBNET).graph.nodes}
+    there = {n.name: n.parameters.get(GATE_PARAMETER) for n in split_graph(rig, HOST_A, SUBNET).graph.nodes}
+    # counted by hand from rig.yaml: the PLC's state is read by the simulator and the recorder,
+    # each accelerometer and the probe only by the recorder, /clock by the PLC and the recorder
+    gates = {**here, **there}
+    assert gates["plc"] == ["/rig/plc/state=2"]
+    assert gates["dh5980_x"] == ["/rig/sensors/dh5980_x/accel=1"]
+    assert gates["thermo_body"] == ["/rig/sensors/thermo_body/temperature=2"]
+    assert gates["bearing_sim"] == ["/clock=2", "/rig/bearing/state=2", "/rig/bearing/vibration=3"]
+    assert gates["recorder"] is None
 
 
 def test_the_simulator_waits_for_every_reader_of_the_whole_graph(rig: GraphSpec) -> None:

@@ -1,0 +1,204 @@
+"""A node's counted publishers: held until their readers have matched, stopped in order.
+
+``self.publications = Publications(self)`` and ``Counted`` publishers from
+``self.publications.counted(publisher)``. Then:
+
+- **Start gate.** The ``await_subscribers`` parameter (``["/rig/plc/state=2", …]``, set by the
+  launcher for every node of a graph with a recorder: the topic's readers in the whole graph,
+  recorders included) holds each message of a topic in order until its writer has matched that
+  many readers, and then publishes them, stamps untouched. So a recorder that subscribes seconds
+  after the first step still gets the first message. After ``await_subscribers_timeout_sec``
+  (wall) the held messages go out anyway, with a warning: they are "published before recording".
+- **Count.** Each publish counts; DDS numbers a writer's samples 1, 2, 3 …, so the count is also
+  the writer's last sequence number.
+- **Ordered stop** (`finish`, called by `runtime.run_node` on SIGINT/SIGTERM before the node
+  closes): publishing stops (a later ``publish`` is dropped, not counted), held messages go out,
+  the counts go out on `contract.PUBLISHED_REPORT`, and, if a recorder reads that topic, the
+  node keeps its writers and spins until the recorder's answer on `contract.TAKEN_REPORT` names
+  it (at most `END_WAIT_S` + `PUBLISHER_MARGIN_S`). Only then are the writers destroyed.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from typing import Any, Callable
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock as RclClock
+from rclpy.clock_type import ClockType
+from rclpy.duration import Duration
+from rclpy.node import Node
+
+from tbm_rig_ros import contract
+from tbm_rig_ros.nodes.params import Parameters, ParamSpec
+from tbm_rig_ros.nodes.qos import rclpy_qos
+from tbm_rig_ros.nodes.rcl_take import publisher_gid
+from tbm_rig_ros.transport.end_of_run import END_WAIT_S, PUBLISHER_MARGIN_S, PublisherReport, parse_gates
+from tbm_rig_ros.transport.errors import SelectionError
+
+REPORT_QOS = rclpy_qos(contract.REPORT_QOS)
+ANSWER_QOS = rclpy_qos(contract.REPORT_QOS)
+GATE_POLL_S = 0.02  # how often held messages look for their readers (wall s)
+HOLD_MAX = 100_000  # held messages per topic beyond which the gate opens (memory bound)
+PUBLISHED_LINE = "published {topic}: {count} messages"
+ACK_WAIT_S = 1.0
+"""Without a recorder to answer, how long the node waits in all for its reliable readers to
+acknowledge (`Publisher.wait_for_all_acked`) before it destroys its writers."""
+
+
+def _check_gates(values: list[str]) -> None:
+    try:
+        parse_gates(values)
+    except SelectionError as exc:
+        raise ValueError(str(exc)) from None
+
+
+SPECS = [
+    ParamSpec("await_subscribers", [""], "hold each topic's messages until its writer has matched "
+              "this many readers: '/topic=N' entries (the launcher sets them in a graph with a "
+              "recorder)", check=_check_gates, read_only=True),
+    ParamSpec("await_subscribers_timeout_sec", 30.0, "wall time after which held messages are "
+              "published even without their readers", 0.0, 3600.0, read_only=True),
+]
+
+
+class Counted:
+    """A publisher that counts what it publishes, holds it behind the start gate, and refuses
+    to publish once the node is finishing."""
+
+    def __init__(self, publisher, owner: Publications, need: int) -> None:
+        self._publisher = publisher
+        self._owner = owner
+        self.need = need
+        self.count = 0
+        self.gid = publisher_gid(publisher)
+        self.held: deque[Any] = deque()
+
+    def publish(self, msg) -> None:
+        if self._owner.finishing:
+            return
+        if self.held or not self.open():
+            self.held.append(msg)
+            if len(self.held) >= HOLD_MAX:
+                self._owner.warn_open(self, f"{HOLD_MAX} messages held")
+                self.release()
+            return
+        self._send(msg)
+
+    def _send(self, msg) -> None:
+        self._publisher.publish(msg)
+        self.count += 1
+
+    def open(self) -> bool:
+        """Whether the gate is open: the writer has matched `need` readers (then it stays open)."""
+        if self.need and self._publisher.get_subscription_count() >= self.need:
+            self.need = 0
+        return self.need == 0
+
+    def release(self) -> None:
+        """Publish what is held, in order, and open the gate for good."""
+        self.need = 0
+        while self.held:
+            self._send(self.held.popleft())
+
+    def __getattr__(self, name: str):
+        return getattr(self._publisher, name)
+
+
+class Publications:
+    """The counted publishers of one node and its part in the ordered stop."""
+
+    def __init__(self, node: Node) -> None:
+        self._node = node
+        self.params = Parameters(node, SPECS)
+        self.gates = parse_gates(self.params["await_subscribers"])
+        self.counted_publishers: list[Counted] = []
+        self.finishing = False
+        self.answer: str | None = None
+        self._since = time.monotonic()
+        self.report_pub = node.create_publisher(DiagnosticArray, contract.PUBLISHED_REPORT, REPORT_QOS)
+        node.create_subscription(DiagnosticArray, contract.TAKEN_REPORT, self._on_taken, REPORT_QOS)
+        node.create_timer(GATE_POLL_S, self._poll_gates, clock=RclClock(clock_type=ClockType.STEADY_TIME))
+
+    @property
+    def name(self) -> str:
+        return self._node.get_fully_qualified_name()
+
+    def counted(self, publisher) -> Counted:
+        """`publisher` counted, behind its topic's start gate (``await_subscribers``)."""
+        counted = Counted(publisher, self, self.gates.get(publisher.topic_name, 0))
+        self.counted_publishers.append(counted)
+        return counted
+
+    def _poll_gates(self) -> None:
+        timed_out = time.monotonic() - self._since > self.params["await_subscribers_timeout_sec"]
+        for pub in self.counted_publishers:
+            if pub.held and (pub.open() or timed_out):
+                if timed_out and not pub.open():
+                    self.warn_open(pub, f"{self.params['await_subscribers_timeout_sec']:g} s passed")
+                pub.release()
+
+    def warn_open(self, pub: Counted, why: str) -> None:
+        matched = pub.get_subscription_count()
+        self._node.get_logger().warn(
+            f"{pub.topic_name}: {why} with {matched} of {pub.need} readers matched; publishing "
+            f"the {len(pub.held)} held messages (a reader that has not matched misses them)")
+
+    def report(self) -> PublisherReport:
+        counts: dict[str, int] = {}
+        writers: dict[str, tuple[bytes, ...]] = {}
+        for pub in self.counted_publishers:
+            counts[pub.topic_name] = counts.get(pub.topic_name, 0) + pub.count
+            writers[pub.topic_name] = writers.get(pub.topic_name, ()) + (pub.gid,)
+        return PublisherReport(self.name, counts, writers)
+
+    def _on_taken(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name == self.name:
+                self.answer = status.message
+
+    def finish(self, spin_once: Callable[[float], None]) -> None:
+        """Stop publishing, report the counts and, if a recorder listens, wait for its answer;
+        then log the counts."""
+        self.finishing = True
+        for pub in self.counted_publishers:
+            pub.release()
+        self.report_pub.publish(_report_message(self.report(), self._node))
+        recorder = self.report_pub.get_subscription_count() > 0
+        if recorder:
+            deadline = time.monotonic() + END_WAIT_S + PUBLISHER_MARGIN_S
+            while (self.answer is None and time.monotonic() < deadline
+                   and self.report_pub.get_subscription_count() > 0):
+                spin_once(0.02)
+        self._log(recorder)
+
+    def _log(self, recorder: bool) -> None:
+        acked = self.answer is not None or self._wait_acked()
+        note = (f" (recorder: {self.answer})" if self.answer is not None else
+                " (no answer from the recorder)" if recorder else
+                "" if acked else f" (not all acknowledged within {ACK_WAIT_S:g} s)")
+        for pub in self.counted_publishers:
+            line = PUBLISHED_LINE.format(topic=pub.topic_name, count=pub.count)
+            self._node.get_logger().info(line + note)
+
+    def _wait_acked(self) -> bool:
+        deadline = time.monotonic() + ACK_WAIT_S
+        acked = True
+        for pub in self.counted_publishers:
+            left_ns = int(max(0.0, deadline - time.monotonic()) * 1e9)
+            try:
+                acked = pub.wait_for_all_acked(Duration(nanoseconds=left_ns)) and acked
+            except Exception:  # noqa: BLE001 - the context is already shut down
+                acked = False
+        return acked
+
+
+def _report_message(report: PublisherReport, node: Node) -> DiagnosticArray:
+    msg = DiagnosticArray()
+    msg.header.stamp = node.get_clock().now().to_msg()
+    status = DiagnosticStatus(name=report.node, hardware_id=report.node,
+                              message=f"published {sum(report.counts.values())} messages")
+    status.values = [KeyValue(key=k, value=v) for k, v in report.pairs()]
+    msg.status.append(status)
+    return msg
