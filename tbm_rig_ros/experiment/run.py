@@ -22,6 +22,7 @@ from tbm_rig_ros import contract
 from tbm_rig_ros.experiment.errors import ConductorError, ExperimentError
 from tbm_rig_ros.launch.graph import GraphSpec, load_graph
 from tbm_rig_ros.launch.launcher import Launcher
+from tbm_rig_ros.launch.run import failed_recorders
 from tbm_rig_ros.launch.split import start_gate
 from tbm_rig_ros.model.profiles import Profile
 from tbm_rig_ros.plc import Program, load_program
@@ -135,6 +136,9 @@ def run_experiment(out_dir: Path, program_path: Path | Program | None = None,
         code = launcher.shutdown()
     if code != 0:
         raise ExperimentError(f"graph exited with code {code}; see the node output above")
+    incomplete = failed_recorders(launcher)
+    if incomplete:
+        raise ExperimentError("; ".join(incomplete))
     if not (bag_path / "metadata.yaml").exists():
         raise ExperimentError(f"recorder left no bag at {bag_path}")
     return ExperimentResult(bag_path, program, time.monotonic() - start, code)

@@ -2,10 +2,11 @@
 
 ``with_start_gates(graph, whole)`` gives each node of ``graph`` that publishes rig topics the
 ``await_subscribers`` parameter (`nodes.publications`): for each topic it publishes, how many
-nodes of the ``whole`` graph read it, recorders included. The node then holds that topic's
-messages until its writer has matched that many readers, so that a recorder (or a sensor)
-that subscribes seconds after the first step still gets the first message. A graph without a
-recorder is left alone, as is a node that sets the parameter itself.
+nodes of the ``whole`` graph read it, recorders included; for /clock also every node on sim
+time (rclpy's time source reads it). The node then holds that topic's messages until that many
+nodes subscribe to it and its writer has matched every subscription, so that a recorder (or a
+sensor) that subscribes seconds after the first step still gets the first message. A graph
+without a recorder is left alone, as is a node that sets the parameter itself.
 """
 from __future__ import annotations
 
@@ -16,24 +17,48 @@ from tbm_rig_ros.transport.end_of_run import format_gates
 
 from .graph import GraphSpec, NodeSpec
 
-__all__ = ["GATE_PARAMETER", "recorders_of", "subscriber_gates", "with_start_gates"]
+__all__ = ["GATE_PARAMETER", "reader_nodes", "recorders_of", "sim_time", "subscriber_gates",
+           "with_start_gates"]
 
 GATE_PARAMETER = "await_subscribers"
 
 
 def recorders_of(graph: GraphSpec, topic: str) -> int:
     """How many recorders of ``graph`` record ``topic`` (listed, or ``all_topics``)."""
-    def records(node: NodeSpec) -> bool:
-        topics = node.parameters.get("topics")
-        listed = isinstance(topics, list) and topic in topics
-        return listed or node.parameters.get("all_topics") is True
-    return sum(1 for node in graph.nodes if contract.role(node.module).records and records(node))
+    return sum(1 for node in graph.nodes if contract.role(node.module).records and _records(node, topic))
 
 
 def subscriber_gates(node: NodeSpec, whole: GraphSpec) -> dict[str, int]:
-    """{topic: readers in ``whole``, recorders included} for each topic ``node`` publishes."""
-    return {topic: len(contract.readers(whole.nodes, topic)) + recorders_of(whole, topic)
-            for topic, _type in contract.published(node)}
+    """{topic: reader nodes in ``whole``} for each topic ``node`` publishes."""
+    return {topic: len(reader_nodes(whole, topic)) for topic, _type in contract.published(node, sim_time(whole))}
+
+
+def reader_nodes(whole: GraphSpec, topic: str) -> set[str]:
+    """The labels of the nodes of ``whole`` that subscribe to ``topic``: its readers by the
+    contract, the recorders recording it, and for /clock every node on sim time and every
+    recorder (in sim time a recorder reads /clock for its receive times)."""
+    readers = {n.label for n in contract.readers(whole.nodes, topic)}
+    readers |= {n.label for n in whole.nodes if contract.role(n.module).records and _records(n, topic)}
+    if topic == contract.CLOCK and sim_time(whole):
+        readers |= {n.label for n in whole.nodes if _on_sim_time(n, whole) or contract.role(n.module).records}
+    return readers
+
+
+def _records(node: NodeSpec, topic: str) -> bool:
+    topics = node.parameters.get("topics")
+    return (isinstance(topics, list) and topic in topics) or node.parameters.get("all_topics") is True
+
+
+def _on_sim_time(node: NodeSpec, whole: GraphSpec) -> bool:
+    return node.parameters.get("use_sim_time", whole.parameters.get("use_sim_time", False)) is True
+
+
+def sim_time(graph: GraphSpec) -> bool:
+    """Whether the graph runs on rig time: its simulator (if any) publishes /clock."""
+    simulators = [n for n in graph.nodes if n.module == contract.BEARING_SIM]
+    if simulators:
+        return all(n.parameters.get("publish_clock", True) is not False for n in simulators)
+    return graph.parameters.get("use_sim_time") is True
 
 
 def with_start_gates(graph: GraphSpec, whole: GraphSpec | None = None) -> GraphSpec:

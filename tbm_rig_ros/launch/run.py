@@ -39,17 +39,17 @@ def run_graph(
         except LaunchError:
             return 1
         code = launcher.wait()
-    return max(code, _recorders_result(launcher))
+    failed = failed_recorders(launcher)
+    for line in failed:
+        print(f"[launcher] {line}", flush=True)
+    return max(code, 1 if failed else 0)
 
 
-def _recorders_result(launcher: Launcher) -> int:
-    """1 (and a line naming it) if a recorder exited non-zero: its bag is not complete."""
-    failed = {name: rc for name, rc in launcher.returncodes.items()
-              if rc and contract.role(launcher.graph.node(name).module).records}
-    for name, rc in failed.items():
-        print(f"[launcher] recorder {name!r} exited with code {rc}: its bag is not complete "
-              "(its last lines name what is missing)", flush=True)
-    return 1 if failed else 0
+def failed_recorders(launcher: Launcher) -> list[str]:
+    """A line for each recorder of the graph that exited non-zero: its bag is not complete."""
+    return [f"recorder {name!r} exited with code {rc}: its bag is not complete (its last lines "
+            "name what is missing)" for name, rc in launcher.returncodes.items()
+            if rc and contract.role(launcher.graph.node(name).module).records]
 
 
 @contextmanager

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 from tbm_rig_ros import contract
 
-from .gates import recorders_of, with_start_gates
+from .gates import recorders_of, sim_time, with_start_gates
 from .graph import GraphSpec, NodeSpec
 
 __all__ = ["SplitGraph", "split_graph", "start_gate"]
@@ -83,7 +83,7 @@ class SplitGraph:
                 "set it to SUBNET, or list the other hosts in ROS_STATIC_PEERS"]
 
     def _clock_line(self) -> str:
-        if not _sim_time(self.whole):
+        if not sim_time(self.whole):
             return "wall clock on every node (start every host with --wall-clock); host clocks " \
                    "must agree (NTP/PTP): stamps are each host's wall-clock time"
         simulators = [n.label for n in self.whole.nodes if n.module == contract.BEARING_SIM]
@@ -96,7 +96,7 @@ class SplitGraph:
     def _gate_lines(self) -> list[str]:
         lines = []
         for node in self.graph.nodes:
-            if node.module == contract.BEARING_SIM and _sim_time(self.whole):
+            if node.module == contract.BEARING_SIM and sim_time(self.whole):
                 counts = [f"{node.parameters.get(name, 0)} of {topic}" for name, topic in START_GATE.items()]
                 lines.append(f"{node.label} steps once its readers have matched, wherever they run: "
                              + ", ".join(counts))
@@ -108,7 +108,7 @@ def split_graph(graph: GraphSpec, only: Iterable[str], env: Mapping[str, str]) -
     of the whole graph (in sim time, unless the graph sets its gate); ``GraphError`` for a name
     the graph does not have. ``env``: the environment the nodes inherit (discovery settings)."""
     here = with_start_gates(graph.only(only), graph)
-    if _sim_time(graph):
+    if sim_time(graph):
         gate = start_gate(graph)
         nodes = tuple(_gated(node, gate) for node in here.nodes)
         here = dataclasses.replace(here, nodes=nodes)
@@ -126,11 +126,3 @@ def _gated(node: NodeSpec, gate: Mapping[str, int]) -> NodeSpec:
     if node.module != contract.BEARING_SIM:
         return node
     return dataclasses.replace(node, parameters={**gate, **node.parameters})
-
-
-def _sim_time(graph: GraphSpec) -> bool:
-    """Whether the graph runs on rig time: its simulator (if any) publishes /clock."""
-    simulators = [n for n in graph.nodes if n.module == contract.BEARING_SIM]
-    if simulators:
-        return all(n.parameters.get("publish_clock", True) is not False for n in simulators)
-    return graph.parameters.get("use_sim_time") is True

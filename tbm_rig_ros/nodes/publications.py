@@ -4,9 +4,10 @@
 ``self.publications.counted(publisher)``. Then:
 
 - **Start gate.** The ``await_subscribers`` parameter (``["/rig/plc/state=2", …]``, set by the
-  launcher for every node of a graph with a recorder: the topic's readers in the whole graph,
-  recorders included) holds each message of a topic in order until its writer has matched that
-  many readers, and then publishes them, stamps untouched. So a recorder that subscribes seconds
+  launcher for every node of a graph with a recorder: the nodes of the whole graph that read
+  the topic, recorders included, `launch.gates`) holds each message of a topic in order until
+  that many nodes subscribe to it and its writer has matched each of their subscriptions, and
+  then publishes them, stamps untouched. So a recorder that subscribes seconds
   after the first step still gets the first message. After ``await_subscribers_timeout_sec``
   (wall) the held messages go out anyway, with a warning: they are "published before recording".
 - **Count.** Each publish counts; DDS numbers a writer's samples 1, 2, 3 …, so the count is also
@@ -34,14 +35,15 @@ from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import rclpy_qos
 from tbm_rig_ros.nodes.rcl_take import publisher_gid
-from tbm_rig_ros.transport.end_of_run import END_WAIT_S, PUBLISHER_MARGIN_S, PublisherReport, parse_gates
+from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PUBLISHER_MARGIN_S, UNKNOWN_NODE,
+                                              PublisherReport, parse_gates)
 from tbm_rig_ros.transport.errors import SelectionError
+from tbm_rig_ros.transport.published_check import PUBLISHED_LINE
 
 REPORT_QOS = rclpy_qos(contract.REPORT_QOS)
 ANSWER_QOS = rclpy_qos(contract.REPORT_QOS)
 GATE_POLL_S = 0.02  # how often held messages look for their readers (wall s)
 HOLD_MAX = 100_000  # held messages per topic beyond which the gate opens (memory bound)
-PUBLISHED_LINE = "published {topic}: {count} messages"
 ACK_WAIT_S = 1.0
 """Without a recorder to answer, how long the node waits in all for its reliable readers to
 acknowledge (`Publisher.wait_for_all_acked`) before it destroys its writers."""
@@ -91,8 +93,10 @@ class Counted:
         self.count += 1
 
     def open(self) -> bool:
-        """Whether the gate is open: the writer has matched `need` readers (then it stays open)."""
-        if self.need and self._publisher.get_subscription_count() >= self.need:
+        """Whether the gate is open (then it stays open): `need` nodes subscribe to the topic in
+        the graph, and the writer has matched every subscription the graph shows (a node such
+        as the PLC on sim time has two on /clock: its own and its time source's)."""
+        if self.need and self._owner.readers_matched(self._publisher, self.need):
             self.need = 0
         return self.need == 0
 
@@ -130,6 +134,11 @@ class Publications:
         counted = Counted(publisher, self, self.gates.get(publisher.topic_name, 0))
         self.counted_publishers.append(counted)
         return counted
+
+    def readers_matched(self, publisher, need: int) -> bool:
+        subscriptions = self._node.get_subscriptions_info_by_topic(publisher.topic_name)
+        nodes = {(s.node_namespace, s.node_name) for s in subscriptions if UNKNOWN_NODE not in s.node_name}
+        return len(nodes) >= need and publisher.get_subscription_count() >= len(subscriptions)
 
     def _poll_gates(self) -> None:
         timed_out = time.monotonic() - self._since > self.params["await_subscribers_timeout_sec"]

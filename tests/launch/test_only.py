@@ -62,12 +62,13 @@ def test_each_publisher_of_a_split_waits_for_its_readers_in_the_whole_graph(rig:
     here = {n.name: n.parameters.get(GATE_PARAMETER) for n in split_graph(rig, HOST_B, SUBNET).graph.nodes}
     there = {n.name: n.parameters.get(GATE_PARAMETER) for n in split_graph(rig, HOST_A, SUBNET).graph.nodes}
     # counted by hand from rig.yaml: the PLC's state is read by the simulator and the recorder,
-    # each accelerometer and the probe only by the recorder, /clock by the PLC and the recorder
+    # each accelerometer only by the recorder, the probe by the PLC and the recorder, /clock by
+    # every node on sim time (the PLC, both accelerometers, the probe) and the recorder
     gates = {**here, **there}
     assert gates["plc"] == ["/rig/plc/state=2"]
     assert gates["dh5980_x"] == ["/rig/sensors/dh5980_x/accel=1"]
     assert gates["thermo_body"] == ["/rig/sensors/thermo_body/temperature=2"]
-    assert gates["bearing_sim"] == ["/clock=2", "/rig/bearing/state=2", "/rig/bearing/vibration=3"]
+    assert gates["bearing_sim"] == ["/clock=5", "/rig/bearing/state=2", "/rig/bearing/vibration=3"]
     assert gates["recorder"] is None
 
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import unique_domain_id
+from published_counts import assert_everything_published_is_recorded
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.analysis import load_run
@@ -105,6 +106,13 @@ def test_each_rig_ran_its_own_programme_without_gaps_or_a_lost_tail(fleet_bag) -
         for topic, stamp_ns in last.items():
             allowed = TAIL_S.get(topic.removeprefix(ns), TAIL_DEFAULT_S)
             assert (stopped_ns - stamp_ns) / 1e9 < allowed, (topic, (stopped_ns - stamp_ns) / 1e9)
+
+
+def test_every_message_published_is_in_the_bag(fleet_bag) -> None:
+    bag, _, output = fleet_bag
+    logged = assert_everything_published_is_recorded(bag, output)
+    # every rig topic of both rigs, and nothing else, counted by its publisher
+    assert len(logged) == 12 and all(t.startswith(("/cutter_01/", "/cutter_02/")) for t in logged), logged
 
 
 def test_the_rigs_are_not_copies_of_one_another(fleet_bag) -> None:

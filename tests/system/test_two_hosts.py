@@ -30,6 +30,7 @@ import yaml
 
 from conftest import unique_domain_id
 from netns import Host, NamespacesUnavailable, TwoHosts
+from published_counts import assert_everything_published_is_recorded
 from waiting import ChildProcess, isolated_ros_env
 
 from tbm_rig_ros import contract
@@ -252,9 +253,9 @@ def bytes_of(bag: Path, topics: tuple[str, ...]) -> int:
         return sum(len(raw.data) for raw in reader.messages(list(topics)))
 
 
-def run_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, str, int]:
+def run_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, str, int, str]:
     """The programme through the graph split across the two hosts: the bag, the conductor's
-    output and the bytes host A sent over the veth."""
+    output, the bytes host A sent over the veth and both hosts' output."""
     bag = tmp_path / "two_hosts" / "bag"
     graph = prepare_graph(load_graph(rig(tmp_path)), bag, PROGRAM, Profile.PHYSICAL)
     path = write_graph(tmp_path / "split.yaml", graph_data(graph))
@@ -271,7 +272,7 @@ def run_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, str, int]:
         assert code == 0, outputs(conductor, host_a, host_b)
         stop_ups(host_a, host_b)
     assert "split graph: bearing_sim, plc here" in host_a.output()
-    return bag, conductor.output(), hosts.a.veth_bytes()[1] - sent_before
+    return bag, conductor.output(), hosts.a.veth_bytes()[1] - sent_before, host_a.output() + host_b.output()
 
 
 def run_single_host(tmp_path: Path) -> Path:
@@ -285,9 +286,12 @@ def run_single_host(tmp_path: Path) -> Path:
 
 def test_the_graph_split_across_two_hosts_records_what_one_host_records(two_hosts, tmp_path):
     started = time.monotonic()
-    bag, conducted, sent = run_split(two_hosts, tmp_path)
+    bag, conducted, sent, ups_output = run_split(two_hosts, tmp_path)
     split_s = time.monotonic() - started
     assert_complete(bag)
+    # the publishers of host A, the sensors of host B: every message each published is in the bag
+    logged = assert_everything_published_is_recorded(bag, ups_output)
+    assert set(logged) == set(load_run(bag).stats), logged
     # the data went over the veth, not through shared memory between the namespaces
     assert sent > bytes_of(bag, HOST_A_TOPICS), (sent, bytes_of(bag, HOST_A_TOPICS))
 
@@ -315,9 +319,10 @@ def hil_graph(tmp_path: Path) -> tuple[Path, Path]:
 HIL_BLOCKS = 20  # ≈ 1 s of wall time once the device's blocks reach the recorder
 
 
-def run_hil_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, int]:
+def run_hil_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, int, str]:
     """Host A: PLC, simulator and the DH5980 stand-in; host B: dh5980_y, the probe, the recorder;
-    both on the wall clock. The bag and the number of blocks the device published."""
+    both on the wall clock. The bag, the number of blocks the device published and both hosts'
+    output."""
     path, bag = hil_graph(tmp_path)
     script = tmp_path / "dh5980_bridge.py"
     script.write_text(hil.STAND_IN, encoding="utf-8")
@@ -339,15 +344,20 @@ def run_hil_split(hosts: TwoHosts, tmp_path: Path) -> tuple[Path, int]:
         watch.wait_for_line(rf"^received {device_topic} {published}$", timeout_s=30)
         stop_ups(host_a, host_b)
     assert "wall clock on every node" in host_a.output()
-    return bag, published
+    return bag, published, host_a.output() + host_b.output()
 
 
 def test_a_device_on_the_other_host_is_recorded_without_loss_on_the_wall_clock(two_hosts, tmp_path):
     started = time.monotonic()
-    bag, published = run_hil_split(two_hosts, tmp_path)
+    bag, published, ups_output = run_hil_split(two_hosts, tmp_path)
     wall_s = time.monotonic() - started
     run = load_run(bag)
     assert_complete(bag)
+    # our nodes on both hosts: all they published is in the bag; the device (not ours) sends no
+    # count, and the bag names it as a publisher that did not report
+    logged = assert_everything_published_is_recorded(bag, ups_output)
+    assert set(logged) == set(run.stats) - {hil.DEVICE_TOPIC}, logged
+    assert run.custom_data[f"recorder.unreported.{hil.DEVICE_TOPIC}"] == "/dh5980_x_bridge", run.custom_data
     assert contract.CLOCK not in run.stats  # nothing publishes /clock on the wall clock
     hil.assert_device_blocks_recorded_whole(run, published)
     assert run.stats[hil.SIMULATED_TOPIC].sequence_gaps == 0

@@ -1,0 +1,148 @@
+"""Every message published is in the bag, however the run ends (`transport.end_of_run`).
+
+- a soak: the rig stopped by SIGINT to `tbm-rig up` at random moments, or by its programme's
+  end, while a CPU hog loads both cores (5 runs here; `scripts/soak_end_of_run.py` runs 30);
+- a publisher SIGKILLed mid-run is named as not reporting, and nothing is counted missing;
+- a node that reports more than the recorder took makes the recorder exit 1, naming the topic
+  and the count, and the launcher says so.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import io
+import os
+import random
+import signal
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from publishers import record
+from waiting import ChildProcess, wait_until
+
+from tbm_rig_ros.bag import read_metadata
+from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
+from tbm_rig_ros.launch import GraphSpec, Launcher, load_graph
+from tbm_rig_ros.launch.graph import NodeSpec
+from tbm_rig_ros.launch.run import failed_recorders
+
+pytestmark = pytest.mark.system
+
+ROOT = Path(__file__).resolve().parents[2]
+_spec = importlib.util.spec_from_file_location("soak_end_of_run", ROOT / "scripts" / "soak_end_of_run.py")
+soak = importlib.util.module_from_spec(_spec)
+sys.modules["soak_end_of_run"] = soak  # its dataclasses look their module up there
+_spec.loader.exec_module(soak)
+
+SOAK_MODES = ("sigint", "programme", "sigint", "programme", "sigint")
+SOAK_SEED = 20261224
+
+
+def test_runs_stopped_at_random_moments_under_load_record_every_published_message(ros_env, tmp_path):
+    rng = random.Random(SOAK_SEED)
+    domain = int(ros_env["ROS_DOMAIN_ID"])
+    with soak.CpuHog(os.cpu_count() or 2) as hog:
+        results = [soak.soak_once(tmp_path / f"run_{i}", domain, rng, mode) for i, mode in enumerate(SOAK_MODES)]
+        assert hog.busy(), "the CPU hog stopped"
+    lines = "\n".join(r.line() for r in results)
+    print(lines)
+    assert all(r.passed for r in results), lines
+    assert all(r.messages > 100 for r in results), lines
+
+
+def _rig(tmp_path: Path) -> GraphSpec:
+    return load_graph(DEFAULT_GRAPH).with_parameters("recorder", {"output": str(tmp_path / "bag")})
+
+
+def test_a_sigkilled_publisher_is_named_as_not_reporting_and_nothing_is_missing(ros_env, tmp_path):
+    sink = io.StringIO()
+    graph = _rig(tmp_path)
+    with Launcher(graph, sink=sink) as launcher:
+        launcher.start()
+        wait_until(lambda: sink.getvalue().count("]: ready") >= len(graph.nodes), 90, "every node ready", _pause)
+        wait_until(lambda: "[dh5980_y] " in sink.getvalue() and _recorded_some(sink), 60, "data recorded", _pause)
+        os.kill(launcher.pid("dh5980_y"), signal.SIGKILL)   # a required node: the graph stops
+        assert launcher.wait(timeout_s=60) == 1
+        recorder_code = launcher.returncodes["recorder"]
+    output = sink.getvalue()
+    custom = read_metadata(tmp_path / "bag").custom_data
+    killed = "/rig/sensors/dh5980_y/accel"
+    assert custom[f"recorder.unreported.{killed}"] == "/dh5980_y", custom
+    assert f"recorder.missing.{killed}" not in custom
+    assert {k: v for k, v in custom.items() if k.startswith("recorder.missing.")} and all(
+        v == "0" for k, v in custom.items() if k.startswith("recorder.missing.")), custom
+    assert recorder_code == 0, output[-3000:]
+    assert f"recorder: {killed}: publisher(s) that did not report their counts: /dh5980_y" in output
+
+
+def _pause() -> None:
+    time.sleep(0.05)  # the launcher's threads write the sink; nothing here to spin
+
+
+def _recorded_some(sink: io.StringIO) -> bool:
+    return "subscribed /rig/sensors/dh5980_y/accel" in sink.getvalue()
+
+
+# A node of ours that says it published 10 messages on /fake/t, of which it sent 7: the three
+# "lost" are what the recorder must find missing (the stand-in for a lost tail).
+OVERCOUNTING_NODE = r"""
+import sys
+import time
+from rclpy.node import Node
+from tbm_rig_msgs.msg import AccelBlock
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.qos import DATA_QOS
+from tbm_rig_ros.nodes.runtime import run_node
+
+class Overcounting(Node):
+    def __init__(self):
+        super().__init__("fake")
+        self.publications = Publications(self)
+        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "/fake/t", DATA_QOS))
+        self.create_timer(0.05, self.tick)
+
+    def tick(self):
+        if self.pub.count < 7 and self.pub.get_subscription_count() > 0:
+            self.pub.publish(AccelBlock(sequence=self.pub.count + 1))
+            if self.pub.count == 7:
+                print("sent 7", flush=True)
+                self.pub.count = 10
+
+sys.exit(run_node(Overcounting))
+"""
+
+
+def test_a_message_reported_and_not_taken_fails_the_recorder_by_topic_and_count(ros_env, tmp_path):
+    bag = tmp_path / "bag"
+    with record(ros_env, "-o", str(bag), "/fake/t") as recorder, \
+            ChildProcess.python("-c", OVERCOUNTING_NODE, env=ros_env) as node:
+        node.wait_for_line(r"sent 7", timeout_s=60)
+        assert node.stop() == 0, node.output()
+        # while it runs the recorder answers only a node whose messages it has all; this one waited
+        assert "published /fake/t: 10 messages (no answer from the recorder)" in node.output(), node.output()
+        recorder.proc.send_signal(signal.SIGINT)
+        assert recorder.proc.wait(timeout=30) == 1, recorder.output()
+    out = recorder.output()
+    assert "recorder: missing /fake/t: 3 of 10 messages /fake published are not in the bag" in out, out
+    custom = read_metadata(bag).custom_data
+    assert (custom["recorder.published./fake/t"], custom["recorder.missing./fake/t"],
+            custom["recorder.written./fake/t"]) == ("10", "3", "7")
+
+
+def test_the_launcher_names_a_recorder_whose_bag_is_not_complete(ros_env, tmp_path):
+    script = tmp_path / "overcounting.py"
+    script.write_text(OVERCOUNTING_NODE, encoding="utf-8")
+    graph = GraphSpec(name="overcount", nodes=(
+        NodeSpec(name="fake", executable=(sys.executable, str(script))),
+        NodeSpec(name="recorder", module="tbm_rig_ros.nodes.recorder",
+                 parameters={"output": str(tmp_path / "bag"), "topics": ["/fake/t"]})))
+    sink = io.StringIO()
+    with Launcher(graph, sink=sink) as launcher:
+        launcher.start()
+        wait_until(lambda: "sent 7" in sink.getvalue(), 60, "the fake node's 7 messages", _pause)
+        launcher.shutdown()
+        assert failed_recorders(launcher) == [
+            "recorder 'recorder' exited with code 1: its bag is not complete (its last lines name what is missing)"]
+    assert "missing /fake/t: 3 of 10" in sink.getvalue()
