@@ -79,6 +79,9 @@ TEMPERATURE = "/rig/sensors/{name}/temperature"  # {name}: the probe node's name
 BODY_PROBE = "thermo_body"  # the probe node whose temperature the PLC's interlock reads
 PUBLISHED_REPORT = "/recording/published"  # each node's published counts at the end of a run
 TAKEN_REPORT = "/recording/taken"          # the recorder's answer: each node's messages all taken
+END_OF_RUN_TOPICS = (PUBLISHED_REPORT, TAKEN_REPORT)
+"""Every publishing node of ours publishes the first and reads the second (`transport.end_of_run`);
+not asked of a device: one without them is recorded as a publisher that did not report."""
 
 
 def accel_topic(sensor_name: str) -> str:

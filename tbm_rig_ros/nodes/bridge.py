@@ -35,7 +35,7 @@ from tbm_rig_ros.nodes.runtime import message_class, run_node
 from tbm_rig_ros.transport import bridge as rules
 from tbm_rig_ros.transport.selection import subscription_qos
 
-RIG_TOPICS = tuple(topic.name for topic in contract.TOPICS.values())
+RIG_TOPICS = tuple(topic.name for topic in contract.TOPICS.values() if topic.name not in contract.END_OF_RUN_TOPICS)
 RIG_TOPICS += tuple("/{name}" + t for t in RIG_TOPICS if t.startswith(contract.RIG_ROOT))
 """What the bridge serves when `topics` is empty: every topic of the contract, ``{name}`` any node,
 for the rig at the root and for every rig in a namespace of one segment (``tbm-rig up --rigs N``:

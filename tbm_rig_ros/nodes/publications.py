@@ -168,19 +168,21 @@ class Publications:
                 self.answer = status.message
 
     def finish(self, spin_once: Callable[[float], None]) -> None:
-        """Stop publishing, report the counts and, if a recorder listens, wait for its answer;
+        """Stop publishing, report the counts and, while a recorder is there to answer (a writer
+        on TAKEN_REPORT: a bridge or an echo reading the reports is none), wait for its answer;
         then log the counts."""
         self.finishing = True
         for pub in self.counted_publishers:
             pub.release()
         self.report_pub.publish(_report_message(self.report(), self._node))
-        recorder = self.report_pub.get_subscription_count() > 0
-        if recorder:
-            deadline = time.monotonic() + END_WAIT_S + PUBLISHER_MARGIN_S
-            while (self.answer is None and time.monotonic() < deadline
-                   and self.report_pub.get_subscription_count() > 0):
-                spin_once(0.02)
+        recorder = self._recorder_present()
+        deadline = time.monotonic() + END_WAIT_S + PUBLISHER_MARGIN_S
+        while recorder and self.answer is None and time.monotonic() < deadline and self._recorder_present():
+            spin_once(0.02)
         self._log(recorder)
+
+    def _recorder_present(self) -> bool:
+        return bool(self._node.get_publishers_info_by_topic(contract.TAKEN_REPORT))
 
     def _log(self, recorder: bool) -> None:
         acked = self.answer is not None or self._wait_acked()

@@ -18,6 +18,7 @@ from tbm_rig_ros.nodes.qos import bag_qos_profile
 from tbm_rig_ros.nodes.runtime import message_class
 
 INFRASTRUCTURE = {"/rosout", "/parameter_events"}  # every rclpy node's own
+END_OF_RUN = set(contract.END_OF_RUN_TOPICS)  # every publishing node of ours: checked on their own
 
 
 def test_every_contract_type_is_installed() -> None:
@@ -39,9 +40,14 @@ def test_the_parameters_a_role_names_are_parameters_of_its_node(module: str) -> 
 def endpoints(probe, node_name: str) -> tuple[dict[str, str], dict[str, str]]:
     """({topic: type} published, {topic: type} subscribed) by `node_name`, as the graph shows them."""
     def plain(pairs):
-        return {topic: types[0] for topic, types in pairs if topic not in INFRASTRUCTURE}
+        return {topic: types[0] for topic, types in pairs if topic not in INFRASTRUCTURE | END_OF_RUN}
     return (plain(probe.get_publisher_names_and_types_by_node(node_name, "/")),
             plain(probe.get_subscriber_names_and_types_by_node(node_name, "/")))
+
+
+def end_of_run_endpoints(probe, node_name: str) -> tuple[set[str], set[str]]:
+    return ({t for t, _ in probe.get_publisher_names_and_types_by_node(node_name, "/") if t in END_OF_RUN},
+            {t for t, _ in probe.get_subscriber_names_and_types_by_node(node_name, "/") if t in END_OF_RUN})
 
 
 def expected_reads(node) -> dict[str, str]:
@@ -69,6 +75,7 @@ def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_
         launcher.start()
         wait_until(complete, 60, "every node's publishers and subscriptions in the graph", spin)
         seen = {name: endpoints(probe, name) for name in want}
+        reports = {name: end_of_run_endpoints(probe, name) for name in want}
         offered = {topic: [bag_qos_profile(i.qos_profile) for i in probe.get_publishers_info_by_topic(topic)]
                    for pubs, _ in want.values() for topic in pubs}
         assert all(code is None for code in launcher.poll().values()), launcher.poll()
@@ -80,6 +87,8 @@ def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_
         assert {t: k for t, k in subscribed.items() if t != contract.CLOCK} == \
             {t: k for t, k in reads.items() if t != contract.CLOCK}, name
         assert reads.keys() <= subscribed.keys(), name
+        # and the end of run: its counts out, the recorder's answer in
+        assert reports[name] == ({contract.PUBLISHED_REPORT}, {contract.TAKEN_REPORT}), name
     qos_of = {port.name(node): port.topic.qos for node in graph.nodes
               for port in contract.role(node.module).publishes}
     for topic, profiles in offered.items():  # the graph shows a remote publisher's depth as 0
@@ -124,6 +133,6 @@ def test_in_a_namespace_every_rig_topic_moves_with_the_node(ros_env, ros_probe) 
 
 def namespaced_endpoints(probe, node_name: str, ns: str) -> tuple[dict[str, str], dict[str, str]]:
     def plain(pairs):
-        return {topic: types[0] for topic, types in pairs if topic not in INFRASTRUCTURE}
+        return {topic: types[0] for topic, types in pairs if topic not in INFRASTRUCTURE | END_OF_RUN}
     return (plain(probe.get_publisher_names_and_types_by_node(node_name, ns)),
             plain(probe.get_subscriber_names_and_types_by_node(node_name, ns)))
