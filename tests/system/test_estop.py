@@ -9,6 +9,7 @@ import re
 import numpy as np
 import pytest
 from graph_runs import cutting
+from published_counts import assert_everything_published_is_recorded
 from waiting import rig_s
 
 from tbm_rig_ros.analysis import load_run  # noqa: E402
@@ -42,6 +43,7 @@ def estop_bag(tmp_path_factory):
         plc.wait_for(lambda: plc.plc.mode == Mode.ESTOP and plc.plc.speed_rpm == 0.0
                      and rig_s(plc.plc) > pressed_at_s + 3.0, 60.0, "the e-stop ramp")
     assert run.exit_code == 0, (out / "graph.log").read_text()[-3000:]
+    assert_everything_published_is_recorded(out / "bag", (out / "graph.log").read_text())
     return load_run(out / "bag"), pressed_at_s, reply
 
 

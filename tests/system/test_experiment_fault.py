@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import yaml
 from conftest import unique_domain_id
+from published_counts import assert_everything_published_is_recorded
 from waiting import ChildProcess
 
 from tbm_rig_ros import contract
@@ -73,3 +74,9 @@ def test_the_over_temperature_fault_acts_within_the_plcs_reaction_bound(over_tem
     fault_s = run.plc.stamps_ns[int(np.argmax(mode == Mode.FAULT))] / 1e9
     reading_s = probe.stamps_ns[over[0]] / 1e9
     assert 0.0 <= fault_s - reading_s <= (32 + 1) * 0.05 + 1e-9, (reading_s, fault_s)
+
+
+def test_a_run_aborted_on_a_fault_still_holds_every_message_published(over_temperature_run):
+    _, output, out = over_temperature_run
+    logged = assert_everything_published_is_recorded(out / "bag", output)
+    assert set(logged) == set(load_run(out / "bag").stats), logged
