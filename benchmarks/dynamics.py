@@ -53,7 +53,7 @@ NO_ERRORS = PeriodicForcing(include_ring_runout=False, include_rock_path=False, 
 
 def _stepper_rtf(rig: RigParameters) -> float:
     """The simulator's stepping path: RigModel.step with the dynamics stepper, 50 ms blocks."""
-    op = OperatingPoint(5000.0, 20.0, 25.0)
+    op = OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=25.0)
     walls = []
     for _ in range(REPEATS):
         model = RigModel(rig, dynamics=True)

@@ -52,7 +52,8 @@ def model_only_s(program: Program, vibration: bool) -> float:
     t_ns, end_ns = 0, round(program.duration_s * 1e9)
     while t_ns < end_ns:
         snap = plc.tick(t_ns)
-        result = model.step(OperatingPoint(snap.thrust_n, snap.speed_rpm, snap.interference_um), step_s)
+        result = model.step(OperatingPoint(radial_load_n=snap.thrust_n, speed_rpm=snap.speed_rpm,
+                                           interference_um=snap.interference_um), step_s)
         t_ns += step_ns
         for stamp_ns, reading_c in probe.update(t_ns, result.snapshot.body_temperature_c):
             plc.read_probe(stamp_ns, reading_c)

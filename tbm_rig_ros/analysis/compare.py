@@ -71,7 +71,8 @@ def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None,
                             "the operating history comes from the PLC")
     hold = longest_hold(run)
     window = (hold.start_ns + round(SETTLE_S * 1e9), hold.end_ns)
-    op = OperatingPoint(hold.radial_load_n, hold.speed_rpm, hold.interference_um)
+    op = OperatingPoint(radial_load_n=hold.radial_load_n, speed_rpm=hold.speed_rpm,
+                        interference_um=hold.interference_um)
     params = rp.run_parameters(run, rp.accel_rate_hz(run), profile_file)
     model, predicted = rp.replay_moments(run, params, window, dynamics=rp.uses_dynamics(run),
                                          memory_mb=budget.memory_mb)

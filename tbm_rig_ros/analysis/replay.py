@@ -225,8 +225,8 @@ def step_through(run: RecordedRun, params: RigParameters, until_ns: int, take: C
     pipe = Pipeline(model.params, model.dynamics, take) if workers > 1 and vibration else None
     try:
         for lo, hi in _blocks(durations_s, params.sample_rate_hz if vibration else 0.0):
-            ops = [OperatingPoint(float(v["thrust_n"][i]), float(v["speed_rpm"][i]), float(interference[i]),
-                                  **ambient) for i in range(lo, hi)]
+            ops = [OperatingPoint(radial_load_n=float(v["thrust_n"][i]), speed_rpm=float(v["speed_rpm"][i]),
+                                  interference_um=float(interference[i]), **ambient) for i in range(lo, hi)]
             block = model.advance_steps(ops, durations_s[lo:hi].tolist()) if pipe else \
                 model.steps(ops, durations_s[lo:hi].tolist())
             for n in NODES:

@@ -22,9 +22,10 @@ from .thermal_displacement import ThermalDisplacementParameters
 __all__ = ["OperatingPoint", "RigParameters"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class OperatingPoint:
-    """What the PLC imposes: cutter load (N), cutter speed (rpm), cold interference (um), ambient."""
+    """What the PLC imposes: cutter load (N), cutter speed (rpm), cold interference (um), ambient.
+    Keyword-only: built by position, a thrust once silently became the speed."""
 
     radial_load_n: float
     speed_rpm: float

@@ -164,7 +164,8 @@ def _operating_points(params: RigParameters, loads_n: Sequence[float], speed_rpm
     loads = np.atleast_1d(np.asarray(loads_n, dtype=float))
     if loads.ndim != 1 or loads.size == 0:
         raise ModelInputError(f"loads_n must be a non-empty sequence of loads in [0, 8000] N, got {loads_n!r}")
-    return [OperatingPoint(float(load), speed_rpm, interference_um, ambient) for load in loads]
+    return [OperatingPoint(radial_load_n=float(load), speed_rpm=speed_rpm,
+                           interference_um=interference_um, ambient_temperature_c=ambient) for load in loads]
 
 
 def _network(params: RigParameters) -> ThermalNetwork:

@@ -263,8 +263,10 @@ class BearingSimNode(Node):
     def _operating_point(self) -> OperatingPoint:
         ambient = self.params["ambient_temperature_c"]
         if self.plc is None:
-            return OperatingPoint(0.0, 0.0, 30.0, ambient)
-        return OperatingPoint(self.plc.thrust_n, self.plc.speed_rpm, self.plc.interference_um, ambient)
+            return OperatingPoint(radial_load_n=0.0, speed_rpm=0.0,
+                                  interference_um=30.0, ambient_temperature_c=ambient)
+        return OperatingPoint(radial_load_n=self.plc.thrust_n, speed_rpm=self.plc.speed_rpm,
+                              interference_um=self.plc.interference_um, ambient_temperature_c=ambient)
 
     def _publish_clock(self) -> None:
         if self.clock_pub is not None:

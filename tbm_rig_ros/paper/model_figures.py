@@ -280,7 +280,8 @@ _FIG15_16 = ("Fig. 15", "Fig. 16", "Sec. 4")
 def _steady_c(params, load_n: float, interference_um: float) -> tuple[float, float]:
     """(bearing cup, probe) steady temperatures; the probe is what the rig's thermo node reads
     (BearingState.body_temperature_c). Ambient: the profile's reference, as in Figs 9-11."""
-    op = OperatingPoint(float(load_n), PAPER_THERMAL.speed_rpm, interference_um, params.fit.reference_temperature_c)
+    op = OperatingPoint(radial_load_n=float(load_n), speed_rpm=PAPER_THERMAL.speed_rpm,
+                        interference_um=interference_um, ambient_temperature_c=params.fit.reference_temperature_c)
     snap = predict_steady(op, params, vibration_duration_s=0.0).snapshot
     return snap.cup_temperature_c, snap.body_temperature_c
 

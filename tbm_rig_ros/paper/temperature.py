@@ -166,7 +166,8 @@ def fig10_rows(curves: list[LoadCurve], params: RigParameters) -> list[PaperRow]
     rows, roller_steady = [], {}
     for c in curves:
         h = c.hold
-        snap = predict_steady(OperatingPoint(h.radial_load_n, h.speed_rpm, h.interference_um), params,
+        snap = predict_steady(OperatingPoint(radial_load_n=h.radial_load_n, speed_rpm=h.speed_rpm,
+                                             interference_um=h.interference_um), params,
                               vibration_duration_s=0.0).snapshot
         roller_steady[h.radial_load_n] = snap.roller_temperature_c
         for node in BEARING_NODES:

@@ -44,7 +44,7 @@ def recorded_probe(plc: list[tuple[int, dict]], params: RigParameters, seed: int
     probe = ThermoProbe(ThermoConfig(seed=seed))
     readings = probe.update(0, 20.0)
     for (t0, fields), (t1, _) in zip(plc, plc[1:]):
-        op = OperatingPoint(fields["thrust_n"], fields["speed_rpm"], fields["interference_um"])
+        op = OperatingPoint(radial_load_n=fields["thrust_n"], speed_rpm=fields["speed_rpm"], interference_um=fields["interference_um"])
         model.step(op, (t1 - t0) / 1e9)
         readings += probe.update(t1, float(model.temperatures_c[params.thermal.probe_node]))
     return readings

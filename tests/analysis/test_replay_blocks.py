@@ -22,7 +22,7 @@ SCHEDULE = [(0.0, 0.0, 30.0, 0.05), (2000.0, 10.0, 30.0, 0.05), (4000.0, 20.0, 3
 
 
 def _one_by_one(model: RigModel) -> tuple[list, np.ndarray, np.ndarray]:
-    results = [model.step(OperatingPoint(f, n, i), d) for f, n, i, d in SCHEDULE]
+    results = [model.step(OperatingPoint(radial_load_n=f, speed_rpm=n, interference_um=i), d) for f, n, i, d in SCHEDULE]
     return ([r.snapshot for r in results], np.concatenate([r.seat_x_mps2 for r in results]),
             np.concatenate([r.disc_y_mps2 for r in results]))
 
@@ -32,7 +32,7 @@ def test_blocks_of_steps_give_the_samples_and_states_of_single_steps(cut):
     params = RigParameters(sample_rate_hz=FS, seed=3)
     snaps, seat, disc = _one_by_one(RigModel(params))
     model = RigModel(params)
-    blocks = [model.steps([OperatingPoint(f, n, i) for f, n, i, _ in SCHEDULE[lo:lo + cut]],
+    blocks = [model.steps([OperatingPoint(radial_load_n=f, speed_rpm=n, interference_um=i) for f, n, i, _ in SCHEDULE[lo:lo + cut]],
                           [d for *_, d in SCHEDULE[lo:lo + cut]]) for lo in range(0, len(SCHEDULE), cut)]
     assert [b.first_sample_index for b in blocks][0] == 0
     assert [s for b in blocks for s in b.snapshots] == snaps
@@ -44,7 +44,7 @@ def test_blocks_of_steps_give_the_samples_and_states_of_single_steps(cut):
 def test_blocks_without_vibration_give_the_states_and_no_samples():
     params = RigParameters(sample_rate_hz=FS)
     snaps, _, _ = _one_by_one(RigModel(params, vibration=False))
-    block = RigModel(params, vibration=False).steps([OperatingPoint(f, n, i) for f, n, i, _ in SCHEDULE],
+    block = RigModel(params, vibration=False).steps([OperatingPoint(radial_load_n=f, speed_rpm=n, interference_um=i) for f, n, i, _ in SCHEDULE],
                                                    [d for *_, d in SCHEDULE])
     assert list(block.snapshots) == snaps and block.seat_x_mps2.size == 0
 

@@ -65,7 +65,7 @@ class _FailsAt:
 
 def _states(n: int):
     model = RigModel(RigParameters(sample_rate_hz=FS))
-    return model, [model.advance_steps([OperatingPoint(4000.0, 20.0, 30.0)] * 4, [0.05] * 4) for _ in range(n)]
+    return model, [model.advance_steps([OperatingPoint(radial_load_n=4000.0, speed_rpm=20.0, interference_um=30.0)] * 4, [0.05] * 4) for _ in range(n)]
 
 
 def test_an_error_in_the_worker_is_raised_here():

@@ -17,7 +17,7 @@ SCRIPT = textwrap.dedent("""
 
     sys.meta_path.insert(0, Block())
     import tbm_rig_ros.model as model
-    result = model.RigModel().step(model.OperatingPoint(5000.0, 20.0, 30.0), 0.05)
+    result = model.RigModel().step(model.OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=30.0), 0.05)
     assert result.seat_x_mps2.size == 1000
     bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'mcap', 'matplotlib')]
     assert not bad, bad

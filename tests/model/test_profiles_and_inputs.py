@@ -11,12 +11,12 @@ from tbm_rig_ros.model.fits.iso286 import fit, tolerance
 
 
 @pytest.mark.parametrize("call, field, allowed", [
-    (lambda: OperatingPoint(-1.0, 20.0, 30.0), "radial_load_n", "[0, 8000]"),
+    (lambda: OperatingPoint(radial_load_n=-1.0, speed_rpm=20.0, interference_um=30.0), "radial_load_n", "[0, 8000]"),
     (lambda: tolerance(30, "Q7"), "letter", "shafts a, b, c"),
     (lambda: fit(30, "H7", "q6"), "letter", "holes A, B"),
     (lambda: tolerance(501, "p6"), "nominal_mm", "(0, 500] mm"),
     (lambda: lame_fit(300e-6, BEARING_32006X, BEARING_STEEL, BEARING_STEEL), "interference", "hoop stress below yield"),
-    (lambda: OperatingPoint(5000.0, 20.0, 300.0), "interference_um", "[-50, 60]"),
+    (lambda: OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=300.0), "interference_um", "[-50, 60]"),
     (lambda: Profile.parse("fudge"), "profile", "['physical', 'paper']"),
 ])
 def test_bad_input_raises_model_input_error_naming_field_and_range(call, field, allowed):
@@ -38,7 +38,7 @@ def test_paper_profile_keeps_run_settings_and_changes_physics():
 
 
 def test_paper_profile_runs_hotter_and_stiffer_at_the_same_point():
-    op = OperatingPoint(8000.0, 20.0, 30.0)
+    op = OperatingPoint(radial_load_n=8000.0, speed_rpm=20.0, interference_um=30.0)
     phys = predict_steady(op, profile_parameters("physical"), vibration_duration_s=0.0).snapshot
     paper = predict_steady(op, profile_parameters("paper"), vibration_duration_s=0.0).snapshot
     assert paper.roller_temperature_c > phys.roller_temperature_c + 10.0

@@ -61,7 +61,7 @@ PINNED_EXTRA = {
 
 @pytest.fixture(scope="module")
 def predictions():
-    return {load: predict_steady(OperatingPoint(load, 20.0, 30.0)) for load in PINNED}
+    return {load: predict_steady(OperatingPoint(radial_load_n=load, speed_rpm=20.0, interference_um=30.0)) for load in PINNED}
 
 
 @pytest.mark.parametrize("load", sorted(PINNED))

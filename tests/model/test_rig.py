@@ -58,8 +58,8 @@ def test_twenty_steps_equal_one_step():
     assert many.time_ns == one.time_ns == 10**9
 
 
-@pytest.mark.parametrize("op", [OperatingPoint(0.0, 0.0, 30.0), OperatingPoint(0.0, 20.0, -50.0),
-                                OperatingPoint(8000.0, 0.0, 60.0), OperatingPoint(0.0, 0.0, 0.0)])
+@pytest.mark.parametrize("op", [OperatingPoint(radial_load_n=0.0, speed_rpm=0.0, interference_um=30.0), OperatingPoint(radial_load_n=0.0, speed_rpm=20.0, interference_um=-50.0),
+                                OperatingPoint(radial_load_n=8000.0, speed_rpm=0.0, interference_um=60.0), OperatingPoint(radial_load_n=0.0, speed_rpm=0.0, interference_um=0.0)])
 def test_idle_states_are_finite_and_still(op):
     result = RigModel().step(op, 0.5)
     values = dataclasses.astuple(result.snapshot)
@@ -68,7 +68,7 @@ def test_idle_states_are_finite_and_still(op):
 
 
 def test_zero_speed_has_no_rolling_heat():
-    assert RigModel().step(OperatingPoint(8000.0, 0.0, 30.0), 1.0).snapshot.heat_w == 0.0
+    assert RigModel().step(OperatingPoint(radial_load_n=8000.0, speed_rpm=0.0, interference_um=30.0), 1.0).snapshot.heat_w == 0.0
 
 
 def test_snapshot_types_suit_a_ros_message():

@@ -114,5 +114,5 @@ def test_fig7_physical_ratio(fig7_curves, profile):
 @pytest.mark.parametrize("name", sorted(PINNED_RIG_2000N_30UM["physical"]))
 @pytest.mark.parametrize("profile", PROFILES)
 def test_rig_runs_either_profile(profile, name):
-    snapshot = RigModel(_params(profile), 20.0, vibration=False).step(OperatingPoint(2000.0, 20.0, 30.0), 0.0).snapshot
+    snapshot = RigModel(_params(profile), 20.0, vibration=False).step(OperatingPoint(radial_load_n=2000.0, speed_rpm=20.0, interference_um=30.0), 0.0).snapshot
     assert getattr(snapshot, name) == pytest.approx(PINNED_RIG_2000N_30UM[profile][name], rel=REL)

@@ -154,7 +154,7 @@ def test_time_curve_steps_agree_with_the_modal_solution():
     params = RigParameters()
     curves = temperature_rise_vs_time(params, 5000.0, duration_s=600.0, step_s=10.0)
     network = ThermalNetwork(params.geometry, params.material, params.thermal)
-    heat = steady_temperatures_c(OperatingPoint(5000.0, 20.0, 30.0, AMBIENT_C), params)[2]   # held at its steady value
+    heat = steady_temperatures_c(OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=30.0, ambient_temperature_c=AMBIENT_C), params)[2]   # held at its steady value
     exact = network.response_c(curves.t_s, heat, AMBIENT_C, np.full(len(Node), AMBIENT_C))
     for node in Node:
         np.testing.assert_allclose(curves.of(node), exact[:, node], rtol=1e-10)
@@ -180,7 +180,7 @@ def test_time_to_steady_is_where_the_roller_covers_95_percent():
 
 def test_rig_model_fit_change_equals_the_displacement_curve():
     params = dataclasses.replace(RigParameters(), thermal_displacement=ThermalDisplacementParameters(0.1, 0.06))
-    snapshot = predict_steady(OperatingPoint(6000.0, 20.0, 30.0), params, vibration_duration_s=0.0).snapshot
+    snapshot = predict_steady(OperatingPoint(radial_load_n=6000.0, speed_rpm=20.0, interference_um=30.0), params, vibration_duration_s=0.0).snapshot
     curve = thermal_displacement_vs_load(params, [6000.0])
     assert snapshot.thermal_fit_change_um == pytest.approx(curve.fit_change_um[0], rel=1e-12)
 
@@ -208,5 +208,5 @@ def test_a_cold_rig_has_no_fit_change_at_any_ambient(ambient_c):
     params = profile_parameters("paper")
     model = RigModel(dataclasses.replace(params, sample_rate_hz=1000.0), initial_temperature_c=ambient_c,
                      vibration=False)
-    snapshot = model.step(OperatingPoint(5000.0, 0.0, 30.0, ambient_c), 600.0).snapshot
+    snapshot = model.step(OperatingPoint(radial_load_n=5000.0, speed_rpm=0.0, interference_um=30.0, ambient_temperature_c=ambient_c), 600.0).snapshot
     assert snapshot.thermal_fit_change_um == pytest.approx(0.0, abs=1e-12)

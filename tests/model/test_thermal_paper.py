@@ -164,7 +164,7 @@ def test_one_common_lever_cannot_tighten_the_fit(paper_params, lever_m):
 
 
 def test_rig_model_reaches_the_paper_roller_and_fit_change(paper_params):
-    op = OperatingPoint(HIGH, PAPER.speed_rpm, PAPER.interference_um, REFERENCE_TEMPERATURE_PAPER_C)
+    op = OperatingPoint(radial_load_n=HIGH, speed_rpm=PAPER.speed_rpm, interference_um=PAPER.interference_um, ambient_temperature_c=REFERENCE_TEMPERATURE_PAPER_C)
     model = RigModel(dataclasses.replace(paper_params, sample_rate_hz=1000.0), REFERENCE_TEMPERATURE_PAPER_C)
     for _ in range(12):
         snapshot = model.step(op, 600.0).snapshot
@@ -181,7 +181,7 @@ def test_paper_profile_keeps_the_other_parameters():
 
 
 def test_predict_steady_uses_the_paper_profile(paper_params):
-    op = OperatingPoint(LOW, PAPER.speed_rpm, PAPER.interference_um, REFERENCE_TEMPERATURE_PAPER_C)
+    op = OperatingPoint(radial_load_n=LOW, speed_rpm=PAPER.speed_rpm, interference_um=PAPER.interference_um, ambient_temperature_c=REFERENCE_TEMPERATURE_PAPER_C)
     steady = predict_steady(op, paper_params, vibration_duration_s=0.0)
     assert steady.snapshot.roller_temperature_c == pytest.approx(PAPER.roller_low_load_c, abs=ROLLER_TOLERANCE_C)
     curve = thermal_displacement_vs_load(paper_params, [LOW], PAPER.speed_rpm)

@@ -28,7 +28,7 @@ PAPER_ROLLER_8000N_C = 55.03
 
 @pytest.fixture(scope="module")
 def steady():
-    return {load: predict_steady(OperatingPoint(load, 20.0, 30.0)) for load in (2000.0, 5000.0, 8000.0)}
+    return {load: predict_steady(OperatingPoint(radial_load_n=load, speed_rpm=20.0, interference_um=30.0)) for load in (2000.0, 5000.0, 8000.0)}
 
 
 @pytest.mark.parametrize(("interference_um", "hoop_mpa"), [(25.0, 135.0), (30.0, 162.0), (35.0, 189.0)])
@@ -94,7 +94,7 @@ def test_roller_pass_frequency_at_20_rpm():
 
 
 def test_stiffness_rises_with_interference_at_2000_n():
-    stiffness = [predict_steady(OperatingPoint(2000.0, 20.0, i), vibration_duration_s=0.0)
+    stiffness = [predict_steady(OperatingPoint(radial_load_n=2000.0, speed_rpm=20.0, interference_um=i), vibration_duration_s=0.0)
                  .snapshot.radial_stiffness_n_per_m for i in (5.0, 20.0, 30.0)]
     assert np.all(np.diff(stiffness) > 0)
 

@@ -83,14 +83,14 @@ def test_closed_form_one_roller_on_the_line_two_midway():
 @pytest.mark.parametrize("interference_um", [25.0, 30.0, 35.0])
 def test_preloaded_pair_has_no_vc_ripple(interference_um):
     # every roller loaded (20/20): the ripple is round-off, far below a picometre
-    op = OperatingPoint(5000.0, 20.0, interference_um)
+    op = OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=interference_um)
     state = rig._quasi_static(op, PARAMS, np.full(len(Node), 20.0), 0.0)
     assert state.snapshot.clearance_um < 0.0 and state.snapshot.loaded_rollers == Z
     assert abs(state.excitation.vc_displacement_amplitude_m) < 1e-15
 
 
 def test_rig_passes_the_pair_amplitude_to_the_excitation():
-    op = OperatingPoint(5000.0, 20.0, 0.0)
+    op = OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=0.0)
     state = rig._quasi_static(op, PARAMS, np.full(len(Node), 20.0), 0.0)
     load, key = _quantised(5000.0, state.snapshot.clearance_um * 1e-6)
     expected = 0.5 * (_x_pair(load, key, 0.0) - _x_pair(load, key, MIDWAY))

@@ -87,7 +87,8 @@ class DynamicsConfig:
     include_chipping: bool = param(True, Kind.ASSUMED, "model switch: chipping fluctuation included")
 
     def __post_init__(self) -> None:
-        OperatingPoint(self.radial_load_n, self.speed_rpm, self.interference_um)  # range checks
+        OperatingPoint(radial_load_n=self.radial_load_n, speed_rpm=self.speed_rpm,
+                       interference_um=self.interference_um)  # range checks
         if not isinstance(self.rig, RigParameters):
             raise ModelInputError(f"rig must be a RigParameters, got {type(self.rig).__name__}")
         if self.rock is not None and not isinstance(self.rock, RockParameters):

@@ -49,7 +49,7 @@ def test_rig_model_with_dynamics_through_a_ramp_and_standstill():
     for k in range(60):  # idle, ramp 0 → 5000 N at 20 rpm, hold
         load = min(5000.0, max(0.0, (k - 10) * 250.0))
         speed = 0.0 if k < 5 else 20.0
-        result = model.step(OperatingPoint(load, speed, 30.0), 0.05)
+        result = model.step(OperatingPoint(radial_load_n=load, speed_rpm=speed, interference_um=30.0), 0.05)
         assert result.seat_x_mps2.size == 1000 and np.all(np.isfinite(result.seat_x_mps2))
         peaks.append(np.max(np.abs(result.seat_x_mps2)))
     assert max(peaks[:5]) < 1e-9          # standing still and unloaded: no vibration (to rounding)
