@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/VibrationBlock.msg"
   "msg/AccelBlock.msg"
   "srv/RunProgram.srv"
+  "srv/Command.srv"
   DEPENDENCIES std_msgs
 )
 

@@ -1,4 +1,10 @@
-"""The experiment's conductor node: waits on the graph's own signals, never on sleeps."""
+"""The experiment's conductor node: waits on the graph's own signals, never on sleeps.
+
+Its service calls (`experiment.service_calls.call_service`) are sent again while no reply came:
+the PLC's run_program with a request id (the PLC runs a programme once per id), the e-stop and
+the simulator's stop as they are (safe to repeat), and the simulator's start as it is (executed by
+state: a repeat while it steps only re-anchors its pacing, before the conductor goes on).
+"""
 
 from __future__ import annotations
 
@@ -15,33 +21,14 @@ from tbm_rig_msgs.srv import RunProgram
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.experiment.errors import ConductorError
+from tbm_rig_ros.experiment.service_calls import call_service, spin_until
 from tbm_rig_ros.nodes.qos import DATA_QOS, STATUS_QOS
 from tbm_rig_ros.nodes.runtime import stamp_to_ns
 from tbm_rig_ros.plc import Mode, Program
 from tbm_rig_ros.plc.logic import PROBE_NOT_CONNECTED
+from tbm_rig_ros.plc.requests import new_request_id
 
 __all__ = ["Conductor", "ConductorError", "call_service", "spin_until"]
-
-
-def spin_until(executor, condition: Callable[[], bool], timeout_s: float, what: str,
-               alive: Callable[[], None] = lambda: None) -> None:
-    """Spin `executor` until `condition()`; `ConductorError` naming `what` after `timeout_s`.
-    `alive()` is called each turn (it raises if the graph died)."""
-    deadline = time.monotonic() + timeout_s
-    while not condition():
-        alive()
-        if time.monotonic() > deadline:
-            raise ConductorError(f"timed out after {timeout_s:g} s waiting for {what}")
-        executor.spin_once(timeout_sec=0.05)
-
-
-def call_service(executor, client, request, timeout_s: float = 30.0,
-                 alive: Callable[[], None] = lambda: None):
-    """The reply of `client` to `request`, waiting for the service and the reply."""
-    spin_until(executor, client.service_is_ready, timeout_s, f"service {client.srv_name}", alive)
-    future = client.call_async(request)
-    spin_until(executor, future.done, timeout_s, f"reply from {client.srv_name}", alive)
-    return future.result()
 
 
 class Conductor:
@@ -107,13 +94,15 @@ class Conductor:
 
     # --- the experiment ---------------------------------------------------------------------
     def run_program(self, program: Program, timeout_s: float = 30.0) -> str:
-        """Send the program; while the PLC's start permissive refuses it (its body probe not yet
-        connected: discovery still under way) send it again, up to `timeout_s`."""
+        """Send the program (under one request id while no reply comes: it runs once); while the
+        PLC's start permissive refuses it (its body probe not yet connected: discovery still under
+        way) send it again as a new request, up to `timeout_s`."""
         import yaml
         text = yaml.safe_dump(program.as_dict())
         deadline = time.monotonic() + timeout_s
         while True:
-            reply = self.call(self.run_client, RunProgram.Request(program_yaml=text))
+            request = RunProgram.Request(program_yaml=text, request_id=new_request_id(self.node.get_name()))
+            reply = self.call(self.run_client, request)
             if reply.accepted:
                 return reply.message
             if PROBE_NOT_CONNECTED not in reply.message or time.monotonic() > deadline:

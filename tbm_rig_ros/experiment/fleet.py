@@ -1,10 +1,12 @@
 """Many rigs from one node: start every rig's PLC and watch their states (`tbm-rig up --rigs N`).
 
 One rclpy node in this process (one DDS participant however many rigs) holds, per rig namespace,
-a client of ``<ns>/plc/start`` and subscriptions to ``<ns>/rig/plc/state``, to the rig's body
-probe and to its bearing state (how far each simulator's stamps lie behind the wall clock). The rigs are started only once every probe has reported `PROBE_READINGS` times: on the
-wall clock a PLC started earlier faults at once on a probe it has not heard from for
-probe_timeout_sec since its first tick (fail-safe).
+a client of ``<ns>/plc/start_once`` (each start under a request id, sent again while no reply
+comes: the PLC starts once per id, `experiment.service_calls`) and subscriptions to
+``<ns>/rig/plc/state``, to the rig's body probe and to its bearing state (how far each
+simulator's stamps lie behind the wall clock). The rigs are started only once every probe has
+reported `PROBE_READINGS` times: on the wall clock a PLC started earlier faults at once on a
+probe it has not heard from for probe_timeout_sec since its first tick (fail-safe).
 """
 
 from __future__ import annotations
@@ -16,15 +18,16 @@ import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import Temperature
-from std_srvs.srv import Trigger
 from tbm_rig_msgs.msg import BearingState, PlcState
+from tbm_rig_msgs.srv import Command
 
 from tbm_rig_ros import contract
-from tbm_rig_ros.experiment.conductor import call_service, spin_until
+from tbm_rig_ros.experiment.service_calls import call_service, spin_until
 from tbm_rig_ros.experiment.errors import ConductorError
 from tbm_rig_ros.nodes.qos import DATA_QOS
 from tbm_rig_ros.nodes.runtime import stamp_to_ns
 from tbm_rig_ros.plc.logic import PROBE_NOT_CONNECTED
+from tbm_rig_ros.plc.requests import new_request_id
 
 __all__ = ["Fleet"]
 
@@ -51,7 +54,7 @@ class Fleet:
         self.states: dict[str, PlcState] = {}
         self.probed: dict[str, int] = dict.fromkeys(self.namespaces, 0)
         self.lag_s: dict[str, float] = {}  # wall clock at receipt minus the simulator's stamp
-        self.starts = {ns: self.node.create_client(Trigger, f"{ns}/plc/start") for ns in self.namespaces}
+        self.starts = {ns: self.node.create_client(Command, f"{ns}/plc/start_once") for ns in self.namespaces}
         for ns in self.namespaces:
             self.node.create_subscription(PlcState, contract.in_namespace(ns, contract.PLC_STATE),
                                           lambda msg, ns=ns: self.states.__setitem__(ns, msg), DATA_QOS)
@@ -83,7 +86,8 @@ class Fleet:
 
     def _start(self, ns: str, deadline: float, timeout_s: float) -> str:
         while True:
-            reply = call_service(self.executor, self.starts[ns], Trigger.Request(), timeout_s, self.alive)
+            request = Command.Request(request_id=new_request_id(self.node.get_name()))
+            reply = call_service(self.executor, self.starts[ns], request, timeout_s, self.alive)
             if reply.success:
                 return reply.message
             if PROBE_NOT_CONNECTED not in reply.message or time.monotonic() > deadline:

@@ -16,36 +16,46 @@ probe faults at the same rig time whatever the pace.
 With `lead_ticks` > 0 the PLC ticks on the simulator's grid (learnt from `/clock`) up to that
 many steps ahead (`tbm_rig_ros.plc.lead`): the same states without one round trip per step, and
 an interlock acts within (lead_ticks + 1) steps of rig time.
+
+Services: ~/start, ~/stop and ~/estop (std_srvs/Trigger, executed on every call, for hand use),
+~/start_once (tbm_rig_msgs/Command) and ~/run_program (tbm_rig_msgs/RunProgram), executed once
+per request id (`plc.requests.RequestLog`): a client that got no reply calls again with the same
+id and gets the first reply, and neither a programme nor a start (which resets a latched e-stop
+or a fault) runs twice. Every reply goes out or is reported lost by name (`nodes.replies`: Fast
+DDS can fail to send a reply to a client discovered moments before; it is sent again).
 """
 
 from __future__ import annotations
 
+import hashlib
 import time
 from dataclasses import replace
 
 from rclpy.clock import Clock as RosClock
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.clock import ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Temperature
 from std_srvs.srv import Trigger
 from tbm_rig_msgs.msg import PlcState
-from tbm_rig_msgs.srv import RunProgram
+from tbm_rig_msgs.srv import Command, RunProgram
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
-from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.nodes.replies import Replies
+from tbm_rig_ros.nodes.runtime import events_executor, ns_to_stamp, run_node, stamp_to_ns
 from tbm_rig_ros.plc import PlcInputError, PlcLogic, PlcSnapshot, ProbeWatch, RigLimits, parse_program
 from tbm_rig_ros.plc.lead import LEAD_TICKS_MAX, Lead
 from tbm_rig_ros.plc.logic import Ramps
 from tbm_rig_ros.plc.probe import TIMEOUT_MAX_S, TIMEOUT_MIN_S
+from tbm_rig_ros.plc.requests import RequestLog
 
 LIMITS = RigLimits()
 PROBE = ProbeWatch()
 HOLD_POLL_SEC = 0.02  # wall-clock period at which a held tick looks at its wait again
+REQUESTS_REMEMBERED = 1024  # replies kept for repeats of ~/start_once and ~/run_program (chosen)
 
 
 def _specs() -> list[ParamSpec]:
@@ -111,10 +121,7 @@ class PlcNode(Node):
         self.pub = self.publications.counted(self.create_publisher(PlcState, contract.in_node_namespace(contract.PLC_STATE), DATA_QOS))
         self.probe_sub = self.create_subscription(Temperature, p["temperature_topic"],
                                                   self._on_temperature, DATA_QOS)
-        for name, command in (("start", self.logic.start), ("stop", self.logic.stop),
-                              ("estop", self.logic.estop)):
-            self.create_service(Trigger, f"~/{name}", self._trigger(name, command))
-        self.create_service(RunProgram, "~/run_program", self._run_program)
+        self._serve_commands()
         if self.get_parameter("use_sim_time").value:
             self.create_subscription(Clock, contract.CLOCK, self._on_clock, CLOCK_QOS)
             self.create_timer(HOLD_POLL_SEC, self._release,
@@ -142,16 +149,50 @@ class PlcNode(Node):
         attribute, field = _SETTINGS[name]
         setattr(self.logic, attribute, replace(getattr(self.logic, attribute), **{field: value}))
 
+    # --- services ---------------------------------------------------------------------------
+    def _serve_commands(self) -> None:
+        self.requests: RequestLog[tuple] = RequestLog(REQUESTS_REMEMBERED)
+        self.replies = Replies(self)
+        for name, command in (("start", self.logic.start), ("stop", self.logic.stop),
+                              ("estop", self.logic.estop)):
+            self.replies.serve(Trigger, f"~/{name}", self._trigger(name, command))
+        self.replies.serve(Command, "~/start_once", self._start_once)
+        self.replies.serve(RunProgram, "~/run_program", self._run_program)
+
     def _trigger(self, name: str, command):
         def handle(request, response):
-            self.logic.connect_probe(self.probe_sub.get_publisher_count())
-            try:
-                response.message, response.success = command() + self._clock_note(), True
-            except PlcInputError as exc:
-                response.message, response.success = str(exc), False
-            self.get_logger().info(f"{name}: {response.message}")
+            response.success, response.message = self._command(name, command)
             return response
         return handle
+
+    def _command(self, name: str, command) -> tuple[bool, str]:
+        self.logic.connect_probe(self.probe_sub.get_publisher_count())
+        try:
+            success, message = True, command() + self._clock_note()
+        except PlcInputError as exc:
+            success, message = False, str(exc)
+        self.get_logger().info(f"{name}: {message}")
+        return success, message
+
+    def _start_once(self, request, response):
+        response.success, response.message = self._once(
+            "start_once", request.request_id, "",
+            lambda: self._command(f"start_once request_id={request.request_id!r}", self.logic.start),
+            lambda message: (False, message))
+        return response
+
+    def _once(self, service: str, request_id: str, fingerprint: str, execute, refused) -> tuple:
+        """`execute()`'s reply, or for a repeat of `request_id` the first one's; `refused(message)`
+        for an id that cannot be used."""
+        try:
+            outcome = self.requests.answer(service, request_id, fingerprint, execute)
+        except PlcInputError as exc:
+            self.get_logger().error(str(exc))
+            return refused(str(exc))
+        if outcome.repeated:
+            self.get_logger().info(f"{service}: request_id={request_id!r} (a repeat: answered as before): "
+                                   f"{outcome.reply}")
+        return outcome.reply
 
     def _clock_note(self) -> str:
         """Where rig time stood when a command arrived: with a lead it acts at the first tick not
@@ -164,19 +205,24 @@ class PlcNode(Node):
         return "—" if self._held_ns is None else f"{self._held_ns / 1e9:.3f} s"
 
     def _run_program(self, request, response):
+        fingerprint = hashlib.sha256(request.program_yaml.encode()).hexdigest()
+        (response.accepted, response.message, response.step_count, response.duration_s) = self._once(
+            "run_program", request.request_id, fingerprint,
+            lambda: self._program(request.program_yaml, request.request_id),
+            lambda message: (False, f"program refused: {message}", 0, 0.0))
+        return response
+
+    def _program(self, program_yaml: str, request_id: str) -> tuple[bool, str, int, float]:
+        """(accepted, message, step count, duration in s) of running `program_yaml`."""
         self.logic.connect_probe(self.probe_sub.get_publisher_count())
         try:
-            program = parse_program(request.program_yaml, self.logic.limits)
-            response.message = self.logic.run_program(program)
+            program = parse_program(program_yaml, self.logic.limits)
+            message = self.logic.run_program(program)
         except PlcInputError as exc:
-            response.accepted, response.message = False, f"program refused: {exc}"
-            self.get_logger().error(response.message)
-            return response
-        response.accepted = True
-        response.step_count = len(program.steps)
-        response.duration_s = program.duration_s
-        self.get_logger().info(response.message)
-        return response
+            self.get_logger().error(f"run_program request_id={request_id!r}: program refused: {exc}")
+            return False, f"program refused: {exc}", 0, 0.0
+        self.get_logger().info(f"run_program request_id={request_id!r}: {message}")
+        return True, message, len(program.steps), program.duration_s
 
     def _on_temperature(self, msg: Temperature) -> None:
         self.logic.read_probe(stamp_to_ns(msg.header.stamp), msg.temperature)
@@ -279,11 +325,12 @@ def to_message(snap: PlcSnapshot, sequence: int) -> PlcState:
     return msg
 
 
-def main(args: list[str] | None = None) -> int:
-    # The wait-set executor, not the EventsExecutor: under CI load the EventsExecutor's PLC left
-    # service calls unanswered (start, run_program) that a fresh client made right after discovery;
-    # the PLC's services (e-stop among them) must answer.
-    return run_node(PlcNode, args, executor_factory=SingleThreadedExecutor)
+def main(args: list[str] | None = None, executor_factory=events_executor) -> int:
+    # The EventsExecutor, as the other nodes: its replies to fresh clients are as sure as the
+    # wait-set executor's (both lost some to Fast DDS, `nodes.replies`; now resent, and 500 of 500
+    # fresh clients answered under each, scripts/service_stress.py), at 0.22 ms of CPU per tick
+    # against 0.51 ms (benchmarks/results/plc_executor.json).
+    return run_node(PlcNode, args, executor_factory=executor_factory)
 
 
 if __name__ == "__main__":
