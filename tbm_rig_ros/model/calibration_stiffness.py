@@ -1,7 +1,7 @@
 """The paper profile of the contact stiffness: one factor fitted on one published value.
 
 The paper's Figs 5/6 values are about 3.8x textbook Palmgren under this model's definition (the most
-loaded roller of one bearing carrying F / 2 at zero clearance, see ``stiffness``). physics.md's
+loaded roller of one bearing carrying F / 2 at zero clearance, see ``stiffness``). docs/physics.md §3's
 "about 3" compares with k = (10/9) K^0.9 F^0.1, i.e. the whole cutter load on one contact.
 
 ``STIFFNESS_FACTOR_PAPER`` multiplies the reported per-contact stiffness k = dQ/d delta (the

@@ -16,8 +16,8 @@ The mean load itself is quasi-static and left out (its slow changes give negligi
   roller on the load line and midway between two (``vc_displacement_amplitude_m``, signed: the
   displacement is largest where the pair is softest). The hub's inertia turns that into the force
   on the structure F_vc = -m_hub x'' = m_hub A omega_VC^2 cos(Z cage) (the bearing force on the
-  shaft is F - m_hub x''). Physically it is tiny at 10-40 rpm (quasi-static bearing, physics.md
-  section 5); interference acts through it (a preloaded pair, every roller loaded, has A ~ 0).
+  shaft is F - m_hub x''). Physically it is tiny at 10-40 rpm (quasi-static bearing, docs/physics.md
+  §5); interference acts through it (a preloaded pair, every roller loaded, has A ~ 0).
 
 The rig starts mid-way between two chips (chip force zero) with all filters at rest, so a rig
 that never rolls sees no dynamic force. At standstill the chip force holds its last (static) value.
@@ -70,7 +70,7 @@ class ExcitationParameters:
     """
 
     chip_length_m: float = param(0.06, _A, "mean rolled distance between major chips, a guess "
-                                 "(4 Hz at 0.24 m/s; chip frequencies 1-15 Hz, physics.md sec. 6)")
+                                 "(4 Hz at 0.24 m/s; chip frequencies 1-15 Hz, docs/physics.md §6)")
     chip_spacing_shape: float = param(4.0, _A, "gamma shape of the chip spacing, a guess (CoV 0.5)")
     chip_drop_fraction: float = param(0.4, _A, "mean chip force drop / F_n, a guess for a sub-mm lab cut "
                                       "(peak/mean 1.2-1.3; Rostami's CSM: 1.5-3 when deep)")

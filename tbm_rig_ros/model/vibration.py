@@ -32,7 +32,7 @@ class StructuralMode:
     """One structural mode seen by a sensor: natural frequency, damping ratio, modal mass."""
 
     natural_frequency_hz: float = param_required(
-        Kind.ASSUMED, "guess for a cutter seat / rig disc plate mode (tens to hundreds of Hz, physics.md sec. 5; "
+        Kind.ASSUMED, "guess for a cutter seat / rig disc plate mode (tens to hundreds of Hz, docs/physics.md §5; "
         "the paper gives none)")
     damping_ratio: float = param_required(Kind.ASSUMED, "guess, a bolted steel structure (0.04-0.05)")
     modal_mass_kg: float = param_required(Kind.ASSUMED, "guess, tens of kg for a cutter seat / disc plate")

@@ -64,7 +64,7 @@ from tbm_rig_ros.paper.published import (
 FIG7_UM = np.arange(5.0, 20.01, 1.25)
 LOADS_N = np.arange(2000.0, 8000.1, 1000.0)
 REQUIRED_LOAD_N, REQUIRED_TEMPERATURE_DIFFERENCE_K = 5000.0, 30.0
-"""The case of the paper's required interference (its Eqs (2)-(6); reconstructed in physics.md §1)."""
+"""The case of the paper's required interference (its Eqs (2)-(6); reconstructed in docs/physics.md §1)."""
 
 
 FITTED, CHOSEN, PREDICTED = "fitted", "chosen-to-match", "predicted"

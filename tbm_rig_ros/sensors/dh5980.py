@@ -56,7 +56,7 @@ class Dh5980Config:
     serial: str = label("DH5980-0001")
     source_rate_hz: float = param(20000.0, Kind.ASSUMED, "the model's sample rate (RigParameters.sample_rate_hz)")
     sample_rate_hz: float = param(20000.0, Kind.ASSUMED, "the DH5980's rate is not published; configurable, "
-                                  ">= 5 kHz (physics.md sec. 7)")
+                                  ">= 5 kHz (docs/physics.md §7)")
     band_low_hz: float = param(10.0, Kind.MEASURED_IN_PAPER, _BAND + ": lower edge of the flat band")
     band_high_hz: float = param(2000.0, Kind.MEASURED_IN_PAPER, _BAND + ": upper edge of the flat band")
     flatness: float = param(0.05, Kind.MEASURED_IN_PAPER, _BAND + ": read as +-5 % flatness inside the "

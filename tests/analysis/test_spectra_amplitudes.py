@@ -40,7 +40,7 @@ def test_dc_reads_the_mean():
 
 
 def test_harmonics_1x_to_5x_of_an_off_bin_base():
-    base_hz = 3.78  # roller-pass frequency at 20 rpm (physics.md §5), 0.8 of a bin off-centre
+    base_hz = 3.78  # roller-pass frequency at 20 rpm (docs/physics.md §5), 0.8 of a bin off-centre
     amps = np.array([0.30, 0.12, 0.494, 0.08, 0.05])
     t = np.arange(0.0, 20.0, 1.0 / FS_HZ)
     x = sum(a * np.sin(2 * np.pi * (k + 1) * base_hz * t + 0.7 * k) for k, a in enumerate(amps))

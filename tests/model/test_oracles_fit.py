@@ -26,7 +26,7 @@ def test_hollow_shaft_pressure_and_growth(round_geometry, round_steel):
     # d0 = 15 mm: shaft (900 + 225) / (900 - 225) - 0.3 = 1.366666...
     #             ring (1600 + 900) / (1600 - 900) + 0.3 = 3.871428...
     # p = delta E / (d * 5.238095...) = 20e-6 * 200e9 / (0.03 * 5.238095) = 25.454545... MPa
-    # growth (physics.md) = delta k (1 - (d0/d)^2) / (1 - (d0/Di)^2) = 15 * 0.75 / 0.859375 = 13.090909 um
+    # growth (docs/physics.md) = delta k (1 - (d0/d)^2) / (1 - (d0/Di)^2) = 15 * 0.75 / 0.859375 = 13.090909 um
     fit = lame_fit(20e-6, round_geometry, round_steel, round_steel, shaft_bore_m=15e-3)
     assert fit.pressure_pa == pytest.approx(25.4545454545e6, rel=REL)
     assert fit.raceway_growth_m == pytest.approx(13.0909090909e-6, rel=REL)

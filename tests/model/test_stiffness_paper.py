@@ -1,4 +1,4 @@
-"""Validation of the stiffness model against the paper's Figs 5, 6, 7 (section 3.1) and physics.md section 3.
+"""Validation of the stiffness model against the paper's Figs 5, 6, 7 (section 3.1) and docs/physics.md §3.
 
 Only ONE paper value (CALIBRATION_KEY) is used to fit the paper profile; the other seven are
 predictions. Where physics disagrees with the paper (Fig. 7) it is asserted or kept as a strict xfail.
@@ -25,7 +25,7 @@ from tbm_rig_ros.paper.published import PAPER_FIG7_N_PER_M as PAPER_FIG7
 PAPER_VALUE_TOLERANCE = 0.005          # issue acceptance: all eight Fig 5/6 values within 0.5 %
 FACTOR_CONSISTENCY_REL = 1e-9          # stored constant vs the fit function
 PAPER_PERCENT_ABS = 0.005              # the paper prints percentages with two decimals
-PHYSICS_MD_TRUE_RISE_PERCENT = 14.9    # physics.md section 3: "the true rise is 14.9 %"
+PHYSICS_MD_TRUE_RISE_PERCENT = 14.9    # docs/physics.md §3: "the true rise is 14.9 %"
 TRUE_RISE_ABS = 0.05
 FIG7_EMPIRICAL_TOLERANCE = 0.002       # the one-coefficient fit reproduces both end values within 0.2 %
 FIG7_EXPONENT_ABS = 0.005              # the paper's end values follow I^(10/9) within rounding

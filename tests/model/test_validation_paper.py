@@ -1,4 +1,4 @@
-"""Validation against the paper and physics.md, with the tolerances as named constants.
+"""Validation against the paper and docs/physics.md, with the tolerances as named constants.
 
 Where standard physics disagrees with the paper, the disagreement is recorded as a strict xfail.
 """
@@ -14,14 +14,14 @@ from tbm_rig_ros.model import BEARING_32006X, BEARING_STEEL, OperatingPoint, lam
 from tbm_rig_ros.model.excitation import roller_pass_frequency_hz
 from tbm_rig_ros.model.press_fit import ShaftFinish, effective_interference_m
 
-HOOP_TOLERANCE_MPA = 1.0             # physics.md quotes whole MPa
-CLEARANCE_LOSS_TOLERANCE = 0.005     # physics.md: "about 0.76 um per um"
+HOOP_TOLERANCE_MPA = 1.0             # docs/physics.md quotes whole MPa
+CLEARANCE_LOSS_TOLERANCE = 0.005     # docs/physics.md: "about 0.76 um per um"
 STEADY_WINDOW_S = (20 * 60.0, 24 * 60.0)   # paper Fig. 9: rises until 20 min, steady by 24 min
 PAPER_ROLLER_RISE_K = 15.87          # roller 2000 -> 8000 N (paper section 3.2)
 ROLLER_RISE_TOLERANCE_K = 2.0
 PAPER_PEAK_ACCELERATION_MPS2 = 2.46  # 5000 N, 30 um (paper Fig. 13)
 PEAK_ORDER_RANGE_MPS2 = (1.0, 3.5)   # "of order 1-3 m/s^2": same order, not a fit
-F_VC_20RPM_HZ = 3.78                 # physics.md section 5
+F_VC_20RPM_HZ = 3.78                 # docs/physics.md §5
 PAPER_INNER_STIFFNESS_2000N = 1.372e9
 PAPER_ROLLER_8000N_C = 55.03
 
@@ -99,7 +99,7 @@ def test_stiffness_rises_with_interference_at_2000_n():
     assert np.all(np.diff(stiffness) > 0)
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="textbook Palmgren is ~3x below the paper's level (physics.md s.3); "
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="textbook Palmgren is ~3x below the paper's level (docs/physics.md §3); "
                                         "no calibration factor applied")
 def test_contact_stiffness_level_matches_paper(steady):
     inner = steady[2000.0].snapshot.inner_contact_stiffness_n_per_m

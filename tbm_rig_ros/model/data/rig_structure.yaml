@@ -2,7 +2,7 @@
 # the paper describes none). Operating modes with the cutter in contact with the rock at ~5 kN.
 # `tbm-rig calibrate modal BAG --out structure.yaml` identifies frequencies and damping from a record;
 # `bearing_sim -p structure_file:=structure.yaml` runs the simulator on such a file.
-provenance: assumed modal data for the TBM cutter test rig (physics.md s.5, issue 13); not measured
+provenance: assumed modal data for the TBM cutter test rig (docs/physics.md §5, issue 13); not measured
 bearing_path_factor: 1.0
 modes:
   - name: cutterhead_frame_x

@@ -82,7 +82,7 @@ class DynamicsConfig:
     rock: RockParameters | None = param(None, Kind.ASSUMED, "None: the rig's rock under its cutter radius")
     clearance_m: float | None = param(None, Kind.ASSUMED, "None: the cold mounted clearance of the pair")
     bearing_damping_ratio: float = param(
-        0.02, Kind.TEXTBOOK, "rolling-bearing contact damping ratio, 0.01-0.05 typical (physics.md §5); 0.02")
+        0.02, Kind.TEXTBOOK, "rolling-bearing contact damping ratio, 0.01-0.05 typical (docs/physics.md §5); 0.02")
     include_rolling_force: bool = param(True, Kind.ASSUMED, "model switch: CSM rolling force included")
     include_chipping: bool = param(True, Kind.ASSUMED, "model switch: chipping fluctuation included")
 

@@ -17,7 +17,7 @@ conservative reading; each cone of the back-to-back pair really carries a share 
 ΔT = 30 K: 7.51 + 1.35 = 8.86 µm effective, 9.45 µm apparent on a ground shaft.
 
 ``paper_route_required_interference_um`` reproduces how the paper obtained its 0.025 mm: the kgf
-coefficient 0.25 applied to a load in newtons, no seat-smoothing factor (physics.md §1).
+coefficient 0.25 applied to a load in newtons, no seat-smoothing factor (docs/physics.md §1).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Validation against the paper's numbers (kept apart from the regression tests).
 
 The paper (seeds/000) states an H7/p6 fit of 0.001–0.035 mm on the 30 mm cone and a required
-interference of 0.025 mm; physics.md §1 explains the latter as the kgf coefficient applied to N.
+interference of 0.025 mm; docs/physics.md §1 explains the latter as the kgf coefficient applied to N.
 """
 
 from __future__ import annotations
