@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -36,6 +37,7 @@ TBM_RIG = [sys.executable, "-m", "tbm_rig_ros.cli"]
 RUN_TIMEOUT_S = 180.0
 SIGINT_AFTER_S = (1.0, 8.0)
 READY_TIMEOUT_S = 120.0
+ORDERED_STOP = re.compile(r"\(ordered stop (\d+\.\d+) s\)")  # the recorder's closing line
 RIG_NODES = 6  # bearing_sim, plc, dh5980_x, dh5980_y, thermo_body, recorder
 CUT_S = (6.0, 12.0)  # the 2 kN ramp takes 2 s at 1 kN/s and the analyser needs a 3 s hold
 
@@ -48,6 +50,7 @@ class RunResult:
     problems: tuple[str, ...]
     messages: int
     wall_s: float
+    ordered_stop_s: float | None  # the recorder's wait at the end for the publishers' last messages
 
     @property
     def passed(self) -> bool:
@@ -56,7 +59,9 @@ class RunResult:
     def line(self) -> str:
         verdict = "equal" if self.passed else "FAILED: " + "; ".join(
             ([f"exit code {self.exit_code}"] if self.exit_code else []) + list(self.problems))
-        return f"{self.mode:9s} {self.detail:24s} {self.messages:6d} messages {self.wall_s:5.1f} s  {verdict}"
+        stop = "?" if self.ordered_stop_s is None else f"{self.ordered_stop_s:.2f}"
+        return (f"{self.mode:9s} {self.detail:24s} {self.messages:6d} messages {self.wall_s:5.1f} s "
+                f"(ordered stop {stop} s)  {verdict}")
 
 
 class CpuHog:
@@ -135,11 +140,13 @@ def run_programme(work: Path, domain: int, cut_s: float) -> RunResult:
 
 
 def _result(mode: str, detail: str, code: int, bags: list[Path], output: str, started: float) -> RunResult:
+    stop = ORDERED_STOP.search(output)
+    stop_s = float(stop[1]) if stop else None
     if len(bags) != 1:
-        return RunResult(mode, detail, code, (f"{len(bags)} bags",), 0, time.monotonic() - started)
+        return RunResult(mode, detail, code, (f"{len(bags)} bags",), 0, time.monotonic() - started, stop_s)
     problems = tuple(check_published(bags[0], output))
     return RunResult(mode, detail, code, problems, sum(logged_counts(output).values()),
-                     time.monotonic() - started)
+                     time.monotonic() - started, stop_s)
 
 
 def soak_once(work: Path, domain: int, rng: random.Random, mode: str | None = None) -> RunResult:
@@ -168,8 +175,11 @@ def main(argv: list[str] | None = None) -> int:
             results.append(soak_once(root / f"run_{i:02d}", args.domain, rng))
             print(f"run {i + 1:2d}/{args.runs}: {results[-1].line()}", flush=True)
     passed = sum(r.passed for r in results)
+    stops = sorted(r.ordered_stop_s for r in results if r.ordered_stop_s is not None)
+    median = f"{stops[len(stops) // 2]:.2f} s (max {stops[-1]:.2f} s)" if stops else "?"
     print(f"soak: {passed} of {len(results)} runs with every published message in the bag "
-          f"({sum(r.messages for r in results)} messages; hog of {args.hog} busy processes)")
+          f"({sum(r.messages for r in results)} messages; hog of {args.hog} busy processes; "
+          f"ordered stop median {median})")
     return 0 if passed == len(results) else 1
 
 

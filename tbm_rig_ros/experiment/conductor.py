@@ -14,6 +14,7 @@ from typing import Callable
 import rclpy
 from rclpy.signals import SignalHandlerOptions
 from diagnostic_msgs.msg import DiagnosticArray
+from rosgraph_msgs.msg import Clock
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 from tbm_rig_msgs.msg import PlcState
@@ -22,7 +23,7 @@ from tbm_rig_msgs.srv import RunProgram
 from tbm_rig_ros import contract
 from tbm_rig_ros.experiment.errors import ConductorError
 from tbm_rig_ros.experiment.service_calls import call_service, spin_until
-from tbm_rig_ros.nodes.qos import DATA_QOS, STATUS_QOS
+from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS, STATUS_QOS
 from tbm_rig_ros.nodes.runtime import stamp_to_ns
 from tbm_rig_ros.plc import Mode, Program
 from tbm_rig_ros.plc.logic import PROBE_NOT_CONNECTED
@@ -49,6 +50,8 @@ class Conductor:
         self.recorder_reports: list[dict[str, dict[str, str]]] = []  # topic → {received, ..., matched_publishers}
         n = self.node
         n.create_subscription(PlcState, contract.PLC_STATE, self._on_plc, DATA_QOS)
+        self.rig_ns: int | None = None  # the simulator's latest /clock (sim-time graphs)
+        n.create_subscription(Clock, contract.CLOCK, self._on_clock, CLOCK_QOS)
         n.create_subscription(DiagnosticArray, contract.DIAGNOSTICS, self._on_diag, STATUS_QOS)
         self.run_client = n.create_client(RunProgram, "/plc/run_program")
         self.start_client = n.create_client(Trigger, "/bearing_sim/start")
@@ -66,6 +69,9 @@ class Conductor:
     # --- callbacks --------------------------------------------------------------------------
     def _on_plc(self, msg: PlcState) -> None:
         self.plc = msg
+
+    def _on_clock(self, msg: Clock) -> None:
+        self.rig_ns = stamp_to_ns(msg.clock)
 
     def _on_diag(self, msg: DiagnosticArray) -> None:
         report = {s.name.removeprefix("recorder: "): {kv.key: kv.value for kv in s.values}
@@ -141,6 +147,17 @@ class Conductor:
         self.wait_for(done, timeout_s, f"program '{program.name}' to complete")
         if self.plc.mode in (Mode.FAULT, Mode.ESTOP):
             self._abandon(program, self.plc)
+        self._wait_for_the_simulator(stamp_to_ns(self.plc.header.stamp), timeout_s)
+
+    def _wait_for_the_simulator(self, completed_ns: int, timeout_s: float) -> None:
+        """A PLC with a lead reports the programme's end up to its lead ahead of rig time: on sim
+        time, wait until the simulator's /clock has reached that end before anyone stops it, or
+        the run's tail depends on how fast the conductor is (a two-host run stopped 13 steps
+        short of it). On the wall clock (no /clock) there is nothing to wait for."""
+        if self.rig_ns is None:
+            return
+        self.wait_for(lambda: self.rig_ns is not None and self.rig_ns >= completed_ns, timeout_s,
+                      f"the simulator to reach rig time {completed_ns / 1e9:g} s, the programme's end")
 
     def _abandon(self, program: Program, cause: PlcState) -> None:
         """Let the PLC ramp the cutter down (so that the bag records it), then fail naming why."""

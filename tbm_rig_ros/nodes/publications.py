@@ -41,7 +41,6 @@ from tbm_rig_ros.transport.errors import SelectionError
 from tbm_rig_ros.transport.published_check import PUBLISHED_LINE
 
 REPORT_QOS = rclpy_qos(contract.REPORT_QOS)
-ANSWER_QOS = rclpy_qos(contract.REPORT_QOS)
 GATE_POLL_S = 0.02  # how often held messages look for their readers (wall s)
 HOLD_MAX = 100_000  # held messages per topic beyond which the gate opens (memory bound)
 ACK_WAIT_S = 1.0
@@ -57,9 +56,9 @@ def _check_gates(values: list[str]) -> None:
 
 
 SPECS = [
-    ParamSpec("await_subscribers", [""], "hold each topic's messages until its writer has matched "
-              "this many readers: '/topic=N' entries (the launcher sets them in a graph with a "
-              "recorder)", check=_check_gates, read_only=True),
+    ParamSpec("await_subscribers", [""], "hold each topic's messages until this many nodes subscribe "
+              "to it and the writer has matched them: '/topic=N' entries (the launcher sets them in a "
+              "graph with a recorder)", check=_check_gates, read_only=True),
     ParamSpec("await_subscribers_timeout_sec", 30.0, "wall time after which held messages are "
               "published even without their readers", 0.0, 3600.0, read_only=True),
 ]

@@ -15,8 +15,9 @@ Executor. rclpy's SingleThreadedExecutor rebuilds its wait set in Python on ever
 on the temperature test, 50-70 % of each node's CPU went there, and the PLC-simulator round trip
 took 2.7 ms. Nodes therefore spin rclpy's EventsExecutor (`rclpy.experimental`, C++ dispatch;
 the same programme then ran 2.3x faster with identical payloads), except the recorder (it
-drains its subscriptions itself through the wait-set executor's hooks) and the PLC (under CI
-load its services left calls from a fresh client unanswered; its e-stop must answer).
+drains its subscriptions itself through the wait-set executor's hooks). The PLC moved to it too
+once its replies could no longer be lost (`nodes.replies`): 0.22 against 0.51 ms of CPU per
+tick (`benchmarks/plc_executor.py`).
 """
 
 from __future__ import annotations
