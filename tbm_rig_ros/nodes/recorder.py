@@ -308,7 +308,7 @@ class RecorderNode(Node):
             self._drain(topic, taker, max(depth, DRAIN_MAX))
             taker.close()
         verdicts = self.ledger.verdicts(self.counts)
-        unreported = self.ledger.unreported(self.counts, ignore=REPORT_TOPICS)
+        unreported = self.ledger.unreported(self.counts, ignore=contract.END_OF_RUN_TOPICS)
         self._answer(final=True)
         self.writer.update_custom_data(accounting_custom_data(self.counts))
         self.writer.update_custom_data(published_custom_data(verdicts, unreported))
@@ -328,9 +328,6 @@ class RecorderNode(Node):
             print(f"recorder: {unwritten} messages received but not written", flush=True)
         missing = _say_missing(verdicts, unreported, self.end_wait_s)
         return 1 if unwritten or missing else 0
-
-
-REPORT_TOPICS = (contract.PUBLISHED_REPORT, contract.TAKEN_REPORT)
 
 
 def _node_name(info) -> str:
