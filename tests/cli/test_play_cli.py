@@ -35,6 +35,7 @@ def test_node_args_carry_every_option_as_a_parameter():
         "-p", "clock:=true", "-p", "clock_rate_hz:=40.0"]
 
 
+@pytest.mark.ros   # rcl_reads starts a node (discovery off)
 def test_the_player_node_reads_every_option_with_its_type():
     args = _parse(["/b ag's", "--rate", "5", "--topics", "/a", "--remap", "/a:=/x", "--clock", "0"])
     out = cli_play.node_args(args)

@@ -27,6 +27,7 @@ def test_cli_maps_options_to_node_parameters():
                      "exclude_regex": "x"}
 
 
+@pytest.mark.ros   # rcl_reads starts a node (discovery off)
 def test_the_recorder_node_reads_every_option_with_its_type():
     ros = ros_arguments("-o", "runs/{stamp} it's", "--all", "--exclude", "^/(rosout|x)$", "-b", "1000",
                         "--custom-data", "rig=A", "note=5", "--flush-period", "1")

@@ -1,6 +1,7 @@
 """node_command: the exact argv (the value grammar itself: test_rcl_syntax.py)."""
 from __future__ import annotations
 
+import pytest
 from rcl_params import rcl_reads
 
 from tbm_rig_ros.launch import NodeSpec, node_command
@@ -45,6 +46,7 @@ def test_graph_parameters_yield_to_the_nodes_own_and_values_are_typed_for_rcl() 
         "-p", "loop:=true", "-p", 'serial:="0417"', "-p", "gains:=[1.0, 2.5]"]
 
 
+@pytest.mark.ros   # rcl_reads starts a node (discovery off)
 def test_rcl_reads_a_node_command_back() -> None:
     """The real parser, in a child process (the launcher itself never imports rclpy)."""
     spec = NodeSpec(name="probe", executable=["probe"],

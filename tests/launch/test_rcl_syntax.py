@@ -123,6 +123,7 @@ ROUND_TRIP = [
 ]
 
 
+@pytest.mark.ros   # rcl_reads starts a node (discovery off)
 def test_rcl_reads_every_value_back_with_its_type() -> None:
     """rcl's own parser, in a node process started with the arguments."""
     params = {f"p{i}": value for i, (value, _, _) in enumerate(ROUND_TRIP)}
@@ -130,6 +131,7 @@ def test_rcl_reads_every_value_back_with_its_type() -> None:
     assert seen == {f"p{i}": [kind, back] for i, (_, kind, back) in enumerate(ROUND_TRIP)}
 
 
+@pytest.mark.ros   # rcl_reads starts a node (discovery off)
 def test_rcl_reads_inf_and_nan_as_doubles() -> None:
     seen = rcl_reads(["a", "b", "c"], ros_args({"a": math.inf, "b": -math.inf, "c": math.nan}))
     assert seen["a"] == ["DOUBLE", math.inf] and seen["b"] == ["DOUBLE", -math.inf]

@@ -229,10 +229,10 @@ def test_the_install_holds_the_package_its_data_and_the_metadata_of_pyproject(wo
 
 
 def test_package_xml_names_a_rosdep_key_for_everything_the_code_imports():
-    from test_layering import GRAPH
+    from test_layering import TREE
     manifest = (ROOT / PACKAGE_DIR / "package.xml").read_text(encoding="utf-8")
     depends = set(re.findall(r"<(?:exec_)?depend>([^<]+)</(?:exec_)?depend>", manifest))
-    imported = set().union(*(external for _, external in GRAPH.values())) - set(sys.stdlib_module_names)
+    imported = {edge.target for edge in TREE.external} - set(sys.stdlib_module_names)
     ros = {m for m in imported if m == MSGS or (VENV / "share" / "ament_index" / "resource_index"
                                                 / "packages" / m).is_file()}
     assert {"rclpy", "std_srvs", "sensor_msgs", "rosgraph_msgs", "diagnostic_msgs", MSGS} <= ros
