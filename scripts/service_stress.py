@@ -229,8 +229,9 @@ def parse(argv: list[str] | None = None):
     p.add_argument("--workers", type=int, default=4, help="client processes at once (default 4)")
     p.add_argument("--services", type=lambda s: s.split(","), default=list(SERVICES),
                    help=f"services called in turn (default {','.join(SERVICES)})")
-    p.add_argument("--reply-timeout-s", type=float, default=10.0,
-                   help="raw: the wait for the reply; retry: call_service's timeout (default 10)")
+    p.add_argument("--reply-timeout-s", type=float, default=30.0,
+                   help="raw: the wait for the reply; retry: call_service's timeout (default 30, the "
+                        "conductor's: a loaded CI host once needed more than 10)")
     p.add_argument("--worker-timeout-s", type=float, default=1800.0)
     p.add_argument("--json", type=Path, help="write the summaries and every call here")
     p.add_argument("--log-dir", type=Path, help="the PLC's output goes here (default: a temporary folder)")
