@@ -13,7 +13,8 @@
 - **Count.** Each publish counts; DDS numbers a writer's samples 1, 2, 3 …, so the count is also
   the writer's last sequence number.
 - **Ordered stop** (`finish`, called by `runtime.run_node` on SIGINT/SIGTERM before the node
-  closes): publishing stops (a later ``publish`` is dropped, not counted), held messages go out,
+  closes): publishing stops (a later ``publish`` is dropped, not counted), held messages go out
+  once their readers have matched (at most `END_WAIT_S`; else they are dropped, not published),
   the counts go out on `contract.PUBLISHED_REPORT`, and, if a recorder reads that topic, the
   node keeps its writers and spins until the recorder's answer on `contract.TAKEN_REPORT` names
   it (at most `END_WAIT_S` + `PUBLISHER_MARGIN_S`). Only then are the writers destroyed.
@@ -171,14 +172,31 @@ class Publications:
         on TAKEN_REPORT: a bridge or an echo reading the reports is none), wait for its answer;
         then log the counts."""
         self.finishing = True
-        for pub in self.counted_publishers:
-            pub.release()
+        self._release_or_drop(spin_once)
         self.report_pub.publish(_report_message(self.report(), self._node))
         recorder = self._recorder_present()
         deadline = time.monotonic() + END_WAIT_S + PUBLISHER_MARGIN_S
         while recorder and self.answer is None and time.monotonic() < deadline and self._recorder_present():
             spin_once(0.02)
         self._log(recorder)
+
+    def _release_or_drop(self, spin_once: Callable[[float], None]) -> None:
+        """Publish what is held once its readers have matched (waiting at most END_WAIT_S); what
+        is still held then is dropped, not published, and said so: sent to readers that have not
+        matched, it would be published and lost (a run stopped 1.2 s after its start lost 6)."""
+        deadline = time.monotonic() + END_WAIT_S
+        closed = [pub for pub in self.counted_publishers if pub.held and not pub.open()]
+        while closed and time.monotonic() < deadline:
+            spin_once(0.02)
+            closed = [pub for pub in closed if not pub.open()]
+        for pub in self.counted_publishers:
+            if pub.open():
+                pub.release()
+            elif pub.held:
+                self._node.get_logger().warn(
+                    f"{pub.topic_name}: {len(pub.held)} messages held for readers that never matched "
+                    f"({pub.need} nodes awaited) are dropped, not published")
+                pub.held.clear()
 
     def _recorder_present(self) -> bool:
         return bool(self._node.get_publishers_info_by_topic(contract.TAKEN_REPORT))

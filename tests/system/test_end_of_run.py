@@ -146,3 +146,47 @@ def test_the_launcher_names_a_recorder_whose_bag_is_not_complete(ros_env, tmp_pa
         assert failed_recorders(launcher) == [
             "recorder 'recorder' exited with code 1: its bag is not complete (its last lines name what is missing)"]
     assert "missing /fake/t: 3 of 10" in sink.getvalue()
+
+
+# A node of ours whose topic waits for two reader nodes, of which only the recorder comes: its
+# messages stay held, and the run is stopped before the gate opens.
+GATED_NODE = r"""
+import sys
+from rclpy.node import Node
+from tbm_rig_msgs.msg import AccelBlock
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.qos import DATA_QOS
+from tbm_rig_ros.nodes.runtime import run_node
+
+class Gated(Node):
+    def __init__(self):
+        super().__init__("gated")
+        self.publications = Publications(self)
+        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "/gated/t", DATA_QOS))
+        self.create_timer(0.05, self.tick)
+
+    def tick(self):
+        if len(self.pub.held) < 5:
+            self.pub.publish(AccelBlock())
+            if len(self.pub.held) == 5:
+                print("held 5", flush=True)
+
+sys.exit(run_node(Gated))
+"""
+
+
+def test_a_run_stopped_before_the_readers_matched_drops_the_held_messages_unpublished(ros_env, tmp_path):
+    bag = tmp_path / "bag"
+    with record(ros_env, "-o", str(bag), "/gated/t") as recorder, \
+            ChildProcess.python("-c", GATED_NODE, "--ros-args", "-p", "await_subscribers:=['/gated/t=2']",
+                                env=ros_env) as node:
+        node.wait_for_line(r"held 5", timeout_s=60)
+        recorder.wait_for_line(r"subscribed /gated/t", timeout_s=60)
+        node.proc.send_signal(signal.SIGINT)
+        recorder.proc.send_signal(signal.SIGINT)
+        assert node.proc.wait(timeout=30) == 0 and recorder.proc.wait(timeout=30) == 0, \
+            node.output() + recorder.output()
+    assert "/gated/t: 5 messages held for readers that never matched (2 nodes awaited) are dropped" in node.output()
+    assert "published /gated/t: 0 messages" in node.output(), node.output()
+    custom = read_metadata(bag).custom_data
+    assert (custom["recorder.published./gated/t"], custom["recorder.missing./gated/t"]) == ("0", "0"), custom
