@@ -190,3 +190,44 @@ def test_a_run_stopped_before_the_readers_matched_drops_the_held_messages_unpubl
     assert "published /gated/t: 0 messages" in node.output(), node.output()
     custom = read_metadata(bag).custom_data
     assert (custom["recorder.published./gated/t"], custom["recorder.missing./gated/t"]) == ("0", "0"), custom
+
+
+# A node of ours with no start gate (no recorder in its graph) that publishes before any recorder
+# runs: 5 messages, then 5 more once a reader has matched.
+EARLY_NODE = r"""
+import sys
+from rclpy.node import Node
+from tbm_rig_msgs.msg import AccelBlock
+from tbm_rig_ros.nodes.publications import Publications
+from tbm_rig_ros.nodes.qos import DATA_QOS
+from tbm_rig_ros.nodes.runtime import run_node
+
+class Early(Node):
+    def __init__(self):
+        super().__init__("early")
+        self.publications = Publications(self)
+        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "/early/t", DATA_QOS))
+        self.create_timer(0.05, self.tick)
+
+    def tick(self):
+        if self.pub.count < 5 or (self.pub.count < 10 and self.pub.get_subscription_count() > 0):
+            self.pub.publish(AccelBlock(sequence=self.pub.count + 1))
+            print(f"sent {self.pub.count}", flush=True)
+
+sys.exit(run_node(Early))
+"""
+
+
+def test_messages_published_before_the_recorder_came_are_counted_apart_from_missing(ros_env, tmp_path):
+    bag = tmp_path / "bag"
+    with ChildProcess.python("-c", EARLY_NODE, env=ros_env) as node:
+        node.wait_for_line(r"^sent 5$", timeout_s=60)
+        with record(ros_env, "-o", str(bag), "/early/t") as recorder:
+            node.wait_for_line(r"^sent 10$", timeout_s=60)
+            assert node.stop() == 0, node.output()
+            recorder.proc.send_signal(signal.SIGINT)
+            assert recorder.proc.wait(timeout=30) == 0, recorder.output()
+    assert "recorder: /early/t: published before recording: 5 (/early)" in recorder.output(), recorder.output()
+    custom = read_metadata(bag).custom_data
+    assert (custom["recorder.published./early/t"], custom["recorder.before_recording./early/t"],
+            custom["recorder.missing./early/t"], custom["recorder.written./early/t"]) == ("10", "5", "0", "5"), custom
