@@ -31,6 +31,8 @@ from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
 from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.plc.sim_timing import (CLOCK_REPEAT_S, Lockstep, Pace, PaceOrigin, PlcWait, StartGate,
+                                        answers_clock, end_reached, settle)
 
 
 def _check_vibration_model(value: str) -> None:
@@ -90,7 +92,7 @@ SPECS = [
     ParamSpec("ambient_temperature_c", 20.0, "ambient temperature (°C)", -20.0, 60.0),
 ]
 TIMER_BUDGET_SEC = 0.02  # longest run of steps in one timer callback (wall s): callbacks stay served
-CLOCK_REPEAT_SEC = 0.25  # wall time after which an unanswered /clock is published again
+CLOCK_REPEAT_SEC = CLOCK_REPEAT_S  # wall time after which an unanswered /clock is published again
 
 
 class BearingSimNode(Node):
@@ -110,7 +112,7 @@ class BearingSimNode(Node):
         self.finished = False
         self.sequence = 0
         self._reset_wait()
-        self.pace_origin: tuple[float, int] | None = None
+        self.pace_origin: PaceOrigin | None = None
         # no /clock publisher at all in wall-clock (HIL) runs: an empty /clock would be recorded
         self.clock_pub = self.publications.counted(self.create_publisher(Clock, contract.CLOCK, CLOCK_QOS)) \
             if p["publish_clock"] else None
@@ -119,8 +121,7 @@ class BearingSimNode(Node):
         self.create_subscription(PlcState, contract.in_node_namespace(contract.PLC_STATE), self._on_plc, DATA_QOS)
         self.create_service(Trigger, "~/start", self._srv_start)
         self.create_service(Trigger, "~/stop", self._srv_stop)
-        period = 0.002 if p["real_time_factor"] == 0 else min(0.01, p["step_sec"] / p["real_time_factor"])
-        self.create_timer(period, self._on_timer)
+        self.create_timer(Pace(p["real_time_factor"]).timer_period_s(p["step_sec"]), self._on_timer)
         if p["autostart"]:
             self._start()
 
@@ -153,7 +154,7 @@ class BearingSimNode(Node):
         if self.finished:
             return f"finished at rig time {self.model.time_ns / 1e9:g} s"
         self.running = True
-        self.pace_origin = (time.monotonic(), self.model.time_ns)
+        self._reset_pace()
         self._reset_wait()
         self._publish_clock()
         return f"stepping from rig time {self.model.time_ns / 1e9:g} s"
@@ -169,7 +170,7 @@ class BearingSimNode(Node):
         self.get_logger().info(response.message)
         return response
 
-    # --- stepping ---------------------------------------------------------------------------
+    # --- stepping: the timing rules are plc.sim_timing's; here they are fed and acted on ---------
     def _on_plc(self, msg: PlcState) -> None:
         """A state answering this step's /clock is stepped on at once; states a leading PLC sent
         ahead wait for the timer, which steps through them in a burst (one wake-up of every
@@ -178,7 +179,7 @@ class BearingSimNode(Node):
             self.plc = msg
         else:
             self.plc_ahead.append(msg)
-            if stamp_to_ns(msg.header.stamp) > self.now_ns:
+            if not answers_clock(stamp_to_ns(msg.header.stamp), self.now_ns):
                 return
         self._try_step()
 
@@ -192,13 +193,13 @@ class BearingSimNode(Node):
             return False
         if not self._subscribed():
             # the start gate is closed: pacing and the PLC timeout count from when it opens
-            self.pace_origin = (time.monotonic(), self.model.time_ns)
+            self._reset_pace()
             self._reset_wait()
             return False
-        if not self._paced():
+        if not Pace(self.params["real_time_factor"]).is_due(self.pace_origin, time.monotonic(),
+                                                            self.model.time_ns):
             return False
-        end_ns = round(self.params["end_time_sec"] * 1e9)
-        if end_ns and self.model.time_ns >= end_ns:
+        if end_reached(round(self.params["end_time_sec"] * 1e9), self.model.time_ns):
             self.running, self.finished = False, True
             self.get_logger().info(f"end_time_sec reached after {self.sequence} steps")
             return False
@@ -210,40 +211,34 @@ class BearingSimNode(Node):
     def _subscribed(self) -> bool:
         """The start gate: every expected reader of our data has matched, so none misses the start."""
         if self.sequence > 0:
-            return True
-        return (self.vib_pub.get_subscription_count() >= self.params["min_vibration_subscribers"]
-                and self.state_pub.get_subscription_count() >= self.params["min_state_subscribers"])
-
-    def _paced(self) -> bool:
-        rtf = self.params["real_time_factor"]
-        if rtf == 0.0 or self.pace_origin is None:
-            return True
-        wall0, rig0 = self.pace_origin
-        return (self.model.time_ns - rig0) * 1e-9 / rtf <= time.monotonic() - wall0
+            return True  # the gate guards the first step only: no counts asked after it
+        gate = StartGate(self.params["min_vibration_subscribers"], self.params["min_state_subscribers"])
+        return gate.is_open(self.vib_pub.get_subscription_count(), self.state_pub.get_subscription_count())
 
     def _plc_ready(self) -> bool:
         if not self.params["lockstep_plc"] or self._plc_state_known(self.now_ns):
             return True
-        waited_s = time.monotonic() - self.waiting_since
-        if waited_s > self.clock_repeats * CLOCK_REPEAT_SEC:
+        verdict = Lockstep(self.params["plc_timeout_sec"], CLOCK_REPEAT_SEC).look(self.wait, time.monotonic())
+        self.wait = verdict.wait
+        if verdict.repeat_clock:
             # a PLC that joined late missed the /clock it should answer: say it again
-            self.clock_repeats += 1
             self._publish_clock()
-        if waited_s > self.params["plc_timeout_sec"]:
+        if verdict.step_anyway:
             self.get_logger().warn(f"no PLC state for rig time {self.model.time_ns / 1e9:g} s within "
                                    f"{self.params['plc_timeout_sec']:g} s; stepping with the last one")
-            return True
-        return False
+        return verdict.step_anyway
 
     def _plc_state_known(self, now_ns: int) -> bool:
-        """Whether the PLC's states up to `now_ns` are all in: one stamped `now_ns` or later has
-        come. `self.plc` becomes the latest stamped ≤ `now_ns` (the first, if none is)."""
+        """Whether the PLC's states up to `now_ns` are all in (see `settle`); `self.plc` becomes
+        the latest stamped ≤ `now_ns` (the first, if none is)."""
         ahead = self.plc_ahead
-        while ahead and stamp_to_ns(ahead[0].header.stamp) <= now_ns:
+        current_ns = None if self.plc is None else stamp_to_ns(self.plc.header.stamp)
+        settled = settle(now_ns, current_ns, (stamp_to_ns(m.header.stamp) for m in ahead))
+        for _ in range(settled.taken):
             self.plc = ahead.popleft()
-        if self.plc is None and ahead:
+        if settled.peek_first:
             self.plc = ahead[0]
-        return bool(ahead) or (self.plc is not None and stamp_to_ns(self.plc.header.stamp) >= now_ns)
+        return settled.known
 
     def _step(self) -> None:
         start_ns = self.now_ns
@@ -257,8 +252,11 @@ class BearingSimNode(Node):
 
     def _reset_wait(self) -> None:
         """A new /clock is out: start waiting for the PLC's answer to it."""
-        self.waiting_since = time.monotonic()
-        self.clock_repeats = 1
+        self.wait = PlcWait(time.monotonic())
+
+    def _reset_pace(self) -> None:
+        """The pace counts from now."""
+        self.pace_origin = PaceOrigin(time.monotonic(), self.model.time_ns)
 
     def _operating_point(self) -> OperatingPoint:
         ambient = self.params["ambient_temperature_c"]
