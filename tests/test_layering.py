@@ -36,7 +36,8 @@ PACKAGE = "tbm_rig_ros"
 # Ranks: every allowed import goes down at least one floor, so the table has no cycle and nothing
 # imports upward. The pure cores (floors 0-4) sit under the ROS side (floors 5-7).
 FLOORS: dict[str, int] = {
-    "tbm_rig_ros": 0, "contract": 0,          # leaves: the package __init__ and the topic contract
+    "tbm_rig_ros": 0, "contract": 0,          # leaves: the package __init__ and the topic contract,
+    "errors": 0,                              # and the error root every package's base error subclasses
     "model": 1, "bag": 1, "plc": 1,           # cores that stand alone
     "sensors": 2, "transport": 2,
     "analysis": 3,
@@ -50,26 +51,28 @@ FLOORS: dict[str, int] = {
 MAY_IMPORT: dict[str, set[str]] = {
     "tbm_rig_ros": set(),
     "contract": set(),
-    "model": set(),
-    "bag": set(),
-    "plc": set(),
-    "sensors": {"model"},
-    "transport": {"bag"},
-    "analysis": {"bag", "contract", "model", "sensors"},
-    "paper": {"analysis", "model", "sensors"},
-    "nodes": {"bag", "contract", "model", "plc", "sensors", "transport"},
-    "launch": {"contract", "transport"},
-    "experiment": {"contract", "launch", "model", "nodes", "plc"},
-    "cli": {"analysis", "bag", "experiment", "launch", "model", "nodes", "paper", "plc", "transport"},
+    "errors": set(),
+    "model": {"errors"},
+    "bag": {"errors"},
+    "plc": {"errors"},
+    "sensors": {"errors", "model"},
+    "transport": {"bag", "errors"},
+    "analysis": {"bag", "contract", "errors", "model", "sensors"},
+    "paper": {"analysis", "errors", "model", "sensors"},
+    "nodes": {"bag", "contract", "errors", "model", "plc", "sensors", "transport"},
+    "launch": {"contract", "errors", "transport"},
+    "experiment": {"contract", "errors", "launch", "model", "nodes", "plc"},
+    "cli": {"analysis", "bag", "errors", "experiment", "launch", "model", "nodes", "paper", "plc", "transport"},
 }
 
-PURE_CORES = ("contract", "model", "bag", "transport", "plc", "sensors", "analysis", "paper")
+PURE_CORES = ("contract", "errors", "model", "bag", "transport", "plc", "sensors", "analysis", "paper")
 ROS_SIDE = ("nodes", "launch", "experiment", "cli")
 
 # What the pure cores may import besides the standard library (sys.stdlib_module_names) and the project:
 # an allow-list, so rclpy, rosbag2_py, geometry_msgs or any other ROS package fails without being named.
 THIRD_PARTY: dict[str, set[str]] = {
     "contract": set(),
+    "errors": set(),
     "model": {"numpy", "scipy", "yaml", "numba"},      # numba: model/dynamics' compiled integrators
     "bag": {"numpy", "mcap", "rosbags", "yaml", "zlib_ng",
             "lz4", "zstandard"},                        # lz4, zstandard: lazy, for compressed chunks

@@ -21,6 +21,7 @@ import os
 import queue
 from typing import Any, Callable
 
+from tbm_rig_ros.errors import RigError
 from tbm_rig_ros.model import RigParameters, RigVibration, StateBlock
 from tbm_rig_ros.model.rig import BlockResult
 
@@ -44,8 +45,8 @@ def pipeline_workers(steps: int, memory_mb: int | None = None) -> int:
     return 2 if steps >= PIPELINE_MIN_STEPS and enough and (os.cpu_count() or 1) >= 2 else 1
 
 
-class PipelineError(RuntimeError):
-    """The worker died without saying why (killed, out of memory)."""
+class PipelineError(RigError, RuntimeError):
+    """The worker died without saying why (killed, out of memory): a failure, exit code 1."""
 
 
 class Pipeline:

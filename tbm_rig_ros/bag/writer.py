@@ -44,6 +44,8 @@ from mcap.writer import __version__ as _MCAP_VERSION
 
 import tbm_rig_ros.bag._yaml as _yaml
 from ._mcapwriter import LeanWriter
+from tbm_rig_ros.errors import EXIT_FAILURE
+
 from .errors import BagError
 from .metadata import (
     NO_MESSAGES_START_NS,
@@ -163,7 +165,10 @@ def _check_sequence(sequence: int) -> None:
 
 
 class PartialWrite(BagError):
-    """`BagWriter.write_many` stopped at a message it could not write; ``written`` went in before it."""
+    """`BagWriter.write_many` stopped at a message it could not write; ``written`` went in before it.
+    A failure of the disk, not bad input: exit code 1."""
+
+    exit_code = EXIT_FAILURE
 
     def __init__(self, message: str, written: int) -> None:
         super().__init__(message)

@@ -18,6 +18,11 @@ module     verb
 ``_common``    what every verb shares (parsers, one-line errors)
 ========== ==================================================================
 
+Exit codes, the same for every verb: 0 success, 1 failure, 2 usage or bad input, 130 interrupted.
+A verb raises; :func:`main` catches once (``_common.run_verb``): an error of the project
+(``tbm_rig_ros.errors.RigError``, whose ``exit_code`` says which) prints ``tbm-rig VERB: message``
+on stderr, Ctrl-C prints ``tbm-rig: interrupted``; no traceback.
+
 Verbs import what they need lazily, so that ``tbm-rig analyse`` works where rclpy is not installed;
 this package imports its verb modules only when the parser is built, so that
 ``python -m tbm_rig_ros.cli.record`` runs a module nothing has imported yet.
@@ -28,7 +33,8 @@ from __future__ import annotations
 import argparse
 import importlib
 import signal
-import sys
+
+from tbm_rig_ros.cli._common import run_verb
 
 VERBS = ("up", "experiment", "analyse", "calibrate", "model", "dynamics", "fit", "bag", "play", "record",
          "bridge")
@@ -41,18 +47,12 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     _restore_sigint()
-    try:
-        return args.func(args)
-    except KeyboardInterrupt:
-        # Ctrl-C is a normal way to stop: whatever was running has closed its files on the way
-        # out (graphs are stopped by the launcher, bags closed by the recorder), so no traceback.
-        print("tbm-rig: interrupted", file=sys.stderr)
-        return 130
+    return run_verb(f"tbm-rig {args.verb}", args.func, args)
 
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="tbm-rig", description="the tbm-rig-ros command line")
-    sub = parser.add_subparsers()
+    sub = parser.add_subparsers(dest="verb")
     for verb in VERBS:
         importlib.import_module(f"tbm_rig_ros.cli.{verb}").register(sub)
     return parser

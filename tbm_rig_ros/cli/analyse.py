@@ -7,7 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from tbm_rig_ros.cli._common import one_line
+from tbm_rig_ros.cli._common import UsageError, one_line
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -40,18 +40,14 @@ def run(args) -> int:
     from tbm_rig_ros.analysis.streaming import MemoryBudget
     try:
         budget = MemoryBudget(args.memory_mb)
-    except AnalysisError as exc:
-        print(f"tbm-rig analyse: --memory-mb {args.memory_mb} refused: {exc}", file=sys.stderr)
-        return 2
+    except AnalysisError as exc:                    # adds the option's name to the range it breaks
+        raise UsageError(f"--memory-mb {args.memory_mb} refused: {exc}") from None
     if len(args.bag) > 1 or args.report:
         if args.profile_file is not None:
-            print("tbm-rig analyse: --profile-file applies to the one-bag table; the paper report replays "
-                  "each bag's own model_profile", file=sys.stderr)
-            return 2
+            raise UsageError("--profile-file applies to the one-bag table; the paper report replays "
+                             "each bag's own model_profile")
         if args.model_seeds == 1 or args.model_seeds < 0:
-            print(f"tbm-rig analyse: --model-seeds {args.model_seeds} refused: 0 (leave the section out) or >= 2",
-                  file=sys.stderr)
-            return 2
+            raise UsageError(f"--model-seeds {args.model_seeds} refused: 0 (leave the section out) or >= 2")
         return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds, budget)
     return single_bag(args.bag[0], args.out, args.profile_file, args.rig, budget)
 
@@ -60,17 +56,12 @@ def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None)
     """Build the paper report from ``bags`` into ``out``; print its rows with a published number.
     ``model_seeds``: chipping seeds of the model-dynamics section (0: none). ``budget``: the
     ``MemoryBudget`` of ``--memory-mb`` (default 1024 MiB); several bags are read on both cores."""
-    from tbm_rig_ros.analysis import AnalysisError
     from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET
     from tbm_rig_ros.paper.report import ModelDynamicsOptions, build_paper_report
     from tbm_rig_ros.paper.rows import rows_text
     options = ModelDynamicsOptions(seeds=tuple(range(model_seeds))) if model_seeds else None
-    try:
-        report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True),
-                                    model_dynamics=options, budget=budget or DEFAULT_BUDGET)
-    except AnalysisError as exc:
-        print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
-        return 1
+    report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True),
+                                model_dynamics=options, budget=budget or DEFAULT_BUDGET)
     with_paper = [r for r in report.rows if r.paper is not None]
     print(f"[analyse] {len(with_paper)} of {len(report.rows)} comparison rows carry a published number "
           f"(all rows: {out / 'tables' / 'comparison.csv'}):")
@@ -88,13 +79,9 @@ def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, ri
     several rigs: the table of ``rig``, or of each rig in turn (written under ``out/<rig>``)."""
     from tbm_rig_ros.analysis import AnalysisError
     from tbm_rig_ros.analysis.recorded import bag_rig_namespaces
-    from tbm_rig_ros.model.profile_file import ProfileFileError, load_profile_file
-    try:
-        loaded = None if profile_file is None else load_profile_file(profile_file)
-        rigs = bag_rig_namespaces(bag) if rig is None else (rig,)
-    except (AnalysisError, ProfileFileError) as exc:
-        print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
-        return 1
+    from tbm_rig_ros.model.profile_file import load_profile_file
+    loaded = None if profile_file is None else load_profile_file(profile_file)
+    rigs = bag_rig_namespaces(bag) if rig is None else (rig,)
     if loaded is not None:
         print(f"[analyse] model: profile file {profile_file} ({loaded.base.value} profile with "
               f"{', '.join(loaded.values())} set; {loaded.provenance})")
@@ -103,20 +90,20 @@ def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, ri
     codes = []
     for name in rigs:
         print(f"[analyse] rig {name} ({rigs.index(name) + 1} of {len(rigs)})")
-        codes.append(_one_rig(bag, None if out is None else out / name.strip("/").replace("/", "_"), loaded, name,
-                              budget))
+        try:
+            codes.append(_one_rig(bag, None if out is None else out / name.strip("/").replace("/", "_"), loaded,
+                                  name, budget))
+        except AnalysisError as exc:            # one rig that cannot be analysed does not stop the others
+            print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
+            codes.append(exc.exit_code)
     return max(codes)
 
 
 def _one_rig(bag: Path, out: Path | None, loaded, rig: str | None, budget=None) -> int:
-    """One rig's table printed (and written under ``out``); 1 with one error line if it fails."""
-    from tbm_rig_ros.analysis import AnalysisError, analyse_bag, analysis_text, write_analysis
+    """One rig's table printed (and written under ``out``); an `AnalysisError` if it fails."""
+    from tbm_rig_ros.analysis import analyse_bag, analysis_text, write_analysis
     from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET
-    try:
-        analysis = analyse_bag(bag, loaded, rig, budget or DEFAULT_BUDGET)
-    except AnalysisError as exc:
-        print(f"tbm-rig analyse: {one_line(exc)}", file=sys.stderr)
-        return 1
+    analysis = analyse_bag(bag, loaded, rig, budget or DEFAULT_BUDGET)
     print(analysis_text(analysis))
     if out is not None:
         paths = write_analysis(analysis, out)

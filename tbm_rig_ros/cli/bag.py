@@ -1,7 +1,8 @@
 """`tbm-rig bag info|recover`: inspect and repair bag directories (no ROS needed).
 
 ``cli`` calls :func:`register`; :func:`main` runs the ``bag`` command alone (tests).
-Errors exit with status 1 and one line on stderr, never a traceback.
+A bag that is missing, malformed or damaged beyond repair exits with status 2 (a `BagError`, bad
+input) and one line on stderr, never a traceback.
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from tbm_rig_ros.cli._common import one_line
+from tbm_rig_ros.cli._common import run_verb
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -34,30 +35,17 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from tbm_rig_ros.bag import BagError, bag_info
+    from tbm_rig_ros.bag import bag_info
 
-    try:
-        text = bag_info(args.bag)
-    except BagError as exc:
-        return _fail("info", exc)
-    sys.stdout.write(text)
+    sys.stdout.write(bag_info(args.bag))
     return 0
 
 
 def _cmd_recover(args: argparse.Namespace) -> int:
-    from tbm_rig_ros.bag import BagError, recover_bag
+    from tbm_rig_ros.bag import recover_bag
 
-    try:
-        report = recover_bag(args.bag)
-    except BagError as exc:
-        return _fail("recover", exc)
-    print(report.describe())
+    print(recover_bag(args.bag).describe())
     return 0
-
-
-def _fail(verb: str, exc: Exception) -> int:
-    print(f"tbm-rig bag {verb}: error: {one_line(exc)}", file=sys.stderr)
-    return 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -66,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     register(parser.add_subparsers())
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv if argv[:1] == ["bag"] else ["bag", *argv])
-    return args.func(args)
+    return run_verb("tbm-rig bag", args.func, args)
 
 
 if __name__ == "__main__":

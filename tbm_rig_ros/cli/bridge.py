@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 
-from tbm_rig_ros.cli._common import add_subcommand, split_ros_args, standalone_parser
+from tbm_rig_ros.cli._common import add_subcommand, run_verb, split_ros_args, standalone_parser
 from tbm_rig_ros.launch.rcl_syntax import ros_args
 
 __all__ = ["main", "register", "ros_arguments"]
@@ -59,13 +59,9 @@ def ros_arguments(args: argparse.Namespace) -> list[str]:
 
 
 def run(args: argparse.Namespace, extra_ros_args: list[str] | None = None) -> int:
-    from tbm_rig_ros.transport.bridge import BridgeError, TopicFilter, check_host
-    try:
-        check_host(args.host)
-        TopicFilter(tuple(args.topics))
-    except BridgeError as exc:
-        print(f"{_PROG}: {exc}")
-        return 2
+    from tbm_rig_ros.transport.bridge import TopicFilter, check_host
+    check_host(args.host)                       # a bad host or topic: a BridgeError, exit code 2
+    TopicFilter(tuple(args.topics))
     from tbm_rig_ros.nodes import bridge
     return bridge.main(["tbm-rig-bridge", *ros_arguments(args), *(extra_ros_args or [])])
 
@@ -73,7 +69,8 @@ def run(args: argparse.Namespace, extra_ros_args: list[str] | None = None) -> in
 def main(argv: list[str] | None = None) -> int:
     import sys
     argv, extra = split_ros_args(sys.argv[1:] if argv is None else argv)
-    return run(standalone_parser(_PROG, __doc__, add_arguments).parse_args(argv), extra)
+    args = standalone_parser(_PROG, __doc__, add_arguments).parse_args(argv)
+    return run_verb(_PROG, lambda parsed: run(parsed, extra), args)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from tbm_rig_ros.cli._common import one_line
+from tbm_rig_ros.cli._common import profile_choices, run_verb
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -32,7 +32,7 @@ def register(sub) -> argparse.ArgumentParser:
     thermal = what.add_parser("thermal", help="heat scale and conductances to ambient from the probe history")
     thermal.add_argument("bag", type=Path, nargs="+")
     thermal.add_argument("--out", type=Path, required=True, help="the profile file to write (YAML)")
-    thermal.add_argument("--base", choices=("physical", "paper"), default="physical",
+    thermal.add_argument("--base", choices=profile_choices(), default="physical",
                          help="the profile the fitted values override (default: physical)")
     thermal.add_argument("--probe-lag-s", type=float, default=None,
                          help="time constant of the probe (s); default: the project's probe model (8 s)")
@@ -52,16 +52,11 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 
 def run_thermal(args) -> int:
     from tbm_rig_ros.analysis.calibrate import DEFAULT_PROBE_LAG_S, calibrate_thermal, calibration_text
-    from tbm_rig_ros.analysis.errors import AnalysisError
     from tbm_rig_ros.model.profile_file import write_profile_file
     lag = DEFAULT_PROBE_LAG_S if args.probe_lag_s is None else args.probe_lag_s
-    try:
-        result = calibrate_thermal(args.bag, base=args.base, probe_lag_s=lag, ambient_c=args.ambient_c,
-                                   probe_topic=args.probe_topic)
-        path = write_profile_file(result.profile_file(), args.out)
-    except (AnalysisError, OSError, ValueError) as exc:
-        print(f"tbm-rig calibrate: {one_line(exc)}", file=sys.stderr)
-        return 1
+    result = calibrate_thermal(args.bag, base=args.base, probe_lag_s=lag, ambient_c=args.ambient_c,
+                               probe_topic=args.probe_topic)
+    path = write_profile_file(result.profile_file(), args.out)
     print(calibration_text(result))
     for warning in result.warnings:
         print(f"tbm-rig calibrate: WARNING: {warning}", file=sys.stderr)
@@ -90,21 +85,15 @@ def _register_modal(what) -> None:
 
 def run_modal(args) -> int:
     from tbm_rig_ros.analysis import modal
-    from tbm_rig_ros.analysis.errors import AnalysisError
-    from tbm_rig_ros.model.structure import StructureFileError, default_structure, load_structure_file, \
-        write_structure_file
+    from tbm_rig_ros.model.structure import default_structure, load_structure_file, write_structure_file
     band = modal.DEFAULT_BAND_HZ if args.band is None else tuple(args.band)
     max_modes = modal.DEFAULT_MAX_MODES if args.max_modes is None else args.max_modes
-    try:
-        modal.check_options(band, max_modes)
-        base = default_structure() if args.base_structure is None else load_structure_file(args.base_structure)
-        found = modal.identify_from_bag(args.bag, band_hz=band, max_modes=max_modes)
-        matching = modal.match_modes(found.modes, base)
-        structure = modal.structure_from_identification(found, base, str(args.bag))
-        path = write_structure_file(structure, args.out)
-    except (AnalysisError, StructureFileError, OSError) as exc:
-        print(f"tbm-rig calibrate: {one_line(exc)}", file=sys.stderr)
-        return 1
+    modal.check_options(band, max_modes)
+    base = default_structure() if args.base_structure is None else load_structure_file(args.base_structure)
+    found = modal.identify_from_bag(args.bag, band_hz=band, max_modes=max_modes)
+    matching = modal.match_modes(found.modes, base)
+    structure = modal.structure_from_identification(found, base, str(args.bag))
+    path = write_structure_file(structure, args.out)
     print(modal.identification_text(found, matching))
     for m in matching.unmatched:
         print(f"tbm-rig calibrate: WARNING: the mode at {m.frequency_hz:.2f} Hz matches no base mode within "
@@ -118,7 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="tbm-rig")
     register(parser.add_subparsers())
     args = parser.parse_args(["calibrate", *(sys.argv[1:] if argv is None else argv)])
-    return args.func(args)
+    return run_verb("tbm-rig calibrate", args.func, args)
 
 
 if __name__ == "__main__":

@@ -6,16 +6,15 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import sys
 from pathlib import Path
 
-from tbm_rig_ros.cli._common import one_line
+from tbm_rig_ros.cli._common import UsageError, profile_choices
 
 
 def register(sub) -> argparse.ArgumentParser:
     dyn = sub.add_parser("dynamics", help="the model's analogues of the paper's Figs 12 and 13")
     dyn.add_argument("--out", type=Path, default=Path("runs/dynamics"), help="CSV and PNG output directory")
-    dyn.add_argument("--profile", choices=["physical", "paper"], default="physical")
+    dyn.add_argument("--profile", choices=profile_choices(), default="physical")
     dyn.add_argument("--json", action="store_true",
                      help="print per speed and interference: exponent, motion class, orders (mean, sd)")
     dyn.add_argument("--speeds", type=float, nargs="+", default=None,
@@ -29,30 +28,21 @@ def register(sub) -> argparse.ArgumentParser:
     return dyn
 
 
-def _check(args) -> str | None:
+def _check(args) -> None:
+    """`UsageError` for an option out of range (before any simulation)."""
     if args.seeds < 2:
-        return f"--seeds {args.seeds} refused: at least 2 realisations give a standard deviation"
+        raise UsageError(f"--seeds {args.seeds} refused: at least 2 realisations give a standard deviation")
     if not 3.0 < args.duration <= 600.0:
-        return f"--duration {args.duration:g} refused: allowed (3, 600] s (the first 2 s are dropped)"
+        raise UsageError(f"--duration {args.duration:g} refused: allowed (3, 600] s (the first 2 s are dropped)")
     if args.workers < 1:
-        return f"--workers {args.workers} refused: at least 1"
-    return None
+        raise UsageError(f"--workers {args.workers} refused: at least 1")
 
 
 def run(args) -> int:
-    from tbm_rig_ros.analysis.errors import AnalysisError
     from tbm_rig_ros.model import profile_parameters
-    from tbm_rig_ros.model.errors import ModelInputError
-    problem = _check(args)
-    if problem:
-        print(f"tbm-rig dynamics: {problem}", file=sys.stderr)
-        return 2
+    _check(args)
     rig = profile_parameters(args.profile)
-    try:
-        return _json(args, rig) if args.json else _figures(args, rig)
-    except (AnalysisError, ModelInputError) as exc:
-        print(f"tbm-rig dynamics: {one_line(exc)}", file=sys.stderr)
-        return 1
+    return _json(args, rig) if args.json else _figures(args, rig)
 
 
 def _json(args, rig) -> int:

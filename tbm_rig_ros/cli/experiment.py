@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+from tbm_rig_ros.cli._common import exit_code, profile_choices
 from tbm_rig_ros.cli.analyse import paper_report, single_bag
 
 
@@ -25,7 +26,7 @@ def register(sub) -> argparse.ArgumentParser:
     exp.add_argument("--program", type=Path, help="PLC program YAML (default: 5000 N, 20 rpm, 30 µm)")
     exp.add_argument("--graph", type=Path, help="graph YAML (default: the packaged rig)")
     exp.add_argument("--timeout-s", type=float, default=1800.0, help="wall-time limit per run")
-    exp.add_argument("--profile", choices=["physical", "paper"], default="physical",
+    exp.add_argument("--profile", choices=profile_choices(), default="physical",
                      help="model profile of the simulator (and of the analysis)")
     exp.add_argument("--plc-lead-ticks", type=int, default=None, metavar="N",
                      help="the PLC ticks up to N simulator steps ahead of /clock (default 32; 0 = "
@@ -36,24 +37,27 @@ def register(sub) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    from tbm_rig_ros.experiment.errors import ExperimentError
     from tbm_rig_ros.experiment.run import DEFAULT_PROGRAM, run_experiment
-    from tbm_rig_ros.launch.errors import LaunchError
     from tbm_rig_ros.model import Profile
-    from tbm_rig_ros.plc import PlcInputError, load_program
+    from tbm_rig_ros.plc import load_program
     if args.suite == "paper":
         return _paper(args)
     args.out = args.out or Path("runs/default")
+    program = load_program(args.program or DEFAULT_PROGRAM)       # a bad or missing program: exit 2
+    lead_ticks = _lead_ticks(args)
     try:
-        program = load_program(args.program or DEFAULT_PROGRAM)
         with _live_bar(program) as progress:
             result = run_experiment(args.out, program, args.graph, timeout_s=args.timeout_s,
-                                    profile=Profile(args.profile), progress=progress, lead_ticks=_lead_ticks(args))
-    except (ExperimentError, LaunchError, PlcInputError, OSError) as exc:
+                                    profile=Profile(args.profile), progress=progress, lead_ticks=lead_ticks)
+    except Exception as exc:
+        code = exit_code(exc)
+        if code is None:
+            raise
+        # this catch adds what the one line of cli.main cannot: where the bag of the failed run is
         print(f"tbm-rig experiment: FAILED: {exc}", file=sys.stderr)
         if (args.out / "bag" / "metadata.yaml").exists():
             print(f"tbm-rig experiment: the bag up to the failure: {args.out / 'bag'}", file=sys.stderr)
-        return 1
+        return code
     print(f"[experiment] program '{result.program.name}' done in {result.wall_s:.1f} s wall "
           f"for {result.program.duration_s:g} s of rig time")
     print(f"[experiment] bag: {result.bag_path}")
@@ -73,19 +77,13 @@ def _live_bar(program):
 
 
 def _paper(args) -> int:
-    from tbm_rig_ros.experiment.errors import ExperimentError
     from tbm_rig_ros.experiment.paper import run_paper
-    from tbm_rig_ros.launch.errors import LaunchError
     from tbm_rig_ros.model import Profile
-    from tbm_rig_ros.plc import PlcInputError
     out = args.out or Path("runs/paper")
     started = time.monotonic()
-    try:
-        results = run_paper(out, tuple(r.strip() for r in args.runs.split(",") if r.strip()), args.scale,
-                            Profile(args.profile), timeout_s=args.timeout_s, lead_ticks=_lead_ticks(args))
-    except (ExperimentError, LaunchError, PlcInputError, OSError) as exc:
-        print(f"tbm-rig experiment paper: FAILED: {exc}", file=sys.stderr)
-        return 1
+    # a failed run is an ExperimentError naming the run and its log: cli.main reports it
+    results = run_paper(out, tuple(r.strip() for r in args.runs.split(",") if r.strip()), args.scale,
+                        Profile(args.profile), timeout_s=args.timeout_s, lead_ticks=_lead_ticks(args))
     code = paper_report([r.bag_path for r in results], out)
     print(f"[paper] done in {time.monotonic() - started:.1f} s wall; report: {out / 'report.html'}")
     return code

@@ -22,9 +22,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 
-from tbm_rig_ros.cli._common import add_subcommand, standalone_parser
+from tbm_rig_ros.cli._common import add_subcommand, run_verb, standalone_parser
 from tbm_rig_ros.model.errors import ModelInputError
 from tbm_rig_ros.model.fits import (
     Fit,
@@ -49,16 +48,13 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run ``tbm-rig fit`` with ``argv`` (the arguments after ``fit``); return the exit status."""
-    return run(standalone_parser(_PROG, __doc__, _add_arguments).parse_args(argv))
+    return run_verb(_PROG, run, standalone_parser(_PROG, __doc__, _add_arguments).parse_args(argv))
 
 
 def run(args: argparse.Namespace) -> int:
-    """Evaluate the parsed arguments; print the result; return the exit status."""
-    try:
-        result = _evaluate(args.spec, args.bearing, args.tolerance_class)
-    except ModelInputError as exc:
-        print(f"{_PROG}: {exc}", file=sys.stderr)
-        return 2
+    """Evaluate the parsed arguments; print the result; return the exit status (bad input: a
+    `ModelInputError`, exit code 2)."""
+    result = _evaluate(args.spec, args.bearing, args.tolerance_class)
     print(json.dumps(_as_json(result), ensure_ascii=False) if args.json else _as_text(result))
     return 0
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from tbm_rig_ros.cli._common import profile_choices
+
 
 def register(sub) -> argparse.ArgumentParser:
     mod = sub.add_parser("model", help="the model's analogues of the paper's Figs 5–7, 9–11 and Section 2.1")
@@ -14,7 +16,7 @@ def register(sub) -> argparse.ArgumentParser:
                       help="print every row of the model table as a JSON list (and write no files)")
     what.add_argument("--provenance", action="store_true",
                       help="list every model parameter with its value, kind and source (and write no files)")
-    mod.add_argument("--profile", choices=("physical", "paper"), default="physical",
+    mod.add_argument("--profile", choices=profile_choices(), default="physical",
                      help="the profile whose parameters --provenance lists (default: physical)")
     mod.set_defaults(func=run)
     return mod

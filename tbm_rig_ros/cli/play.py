@@ -5,19 +5,18 @@
     tbm-rig play BAG --start-offset 2 --duration 5 --topics /rig/plc/state /clock
     tbm-rig play BAG --remap /rig/plc/state:=/replay/plc --clock 100
 
-Exits when the bag has been played (never with --loop); Ctrl-C stops at once. Bad options exit
-with status 2 and a line naming the option and the value; so does a bag that cannot be read or
-whose first message on a played topic does not match its schema (checked before ROS starts).
+Exits when the bag has been played (never with --loop); Ctrl-C stops at once (status 130). Bad
+options exit with status 2 and a line naming the option and the value; so does a bag that cannot be
+read or whose first message on a played topic does not match its schema (checked before ROS starts).
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
-from tbm_rig_ros.bag import BagError, BagReader
-from tbm_rig_ros.cli._common import add_subcommand, one_line, standalone_parser
+from tbm_rig_ros.bag import BagReader
+from tbm_rig_ros.cli._common import add_subcommand, run_verb, standalone_parser
 from tbm_rig_ros.launch.rcl_syntax import ros_args
 from tbm_rig_ros.transport import play
 
@@ -33,7 +32,7 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run ``tbm-rig play`` with ``argv`` (the arguments after ``play``); return the exit status."""
-    return run(standalone_parser(_PROG, __doc__, _add_arguments).parse_args(argv))
+    return run_verb(_PROG, run, standalone_parser(_PROG, __doc__, _add_arguments).parse_args(argv))
 
 
 def _rate(text: str) -> float:
@@ -90,16 +89,13 @@ def node_args(args: argparse.Namespace) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Check the options, then play in this process; return the exit status."""
-    try:
-        play.parse_remaps(args.remap)
-        if args.wait_for_subscribers < 0:
-            raise play.PlayError(f"--wait-for-subscribers {args.wait_for_subscribers} must be >= 0")
-        with BagReader(args.bag) as bag:
-            play.check_bag(bag, play.select_topics(bag.topics, args.topics))
-    except (play.PlayError, BagError) as exc:
-        print(f"{_PROG}: {one_line(exc)}", file=sys.stderr)
-        return 2
+    """Check the options, then play in this process; return the exit status. A bad option
+    (`PlayError`) or bag (`BagError`) is raised before ROS starts: exit code 2."""
+    play.parse_remaps(args.remap)
+    if args.wait_for_subscribers < 0:
+        raise play.PlayError(f"--wait-for-subscribers {args.wait_for_subscribers} must be >= 0")
+    with BagReader(args.bag) as bag:
+        play.check_bag(bag, play.select_topics(bag.topics, args.topics))
     from tbm_rig_ros.nodes import player
     return player.main(node_args(args))
 

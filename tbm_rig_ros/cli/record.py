@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import re
 
-from tbm_rig_ros.cli._common import add_subcommand, split_ros_args, standalone_parser
+from tbm_rig_ros.cli._common import UsageError, add_subcommand, run_verb, split_ros_args, standalone_parser
 from tbm_rig_ros.launch.rcl_syntax import ros_args
 
 __all__ = ["main", "register", "ros_arguments"]
@@ -71,10 +71,11 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 def ros_arguments(args: argparse.Namespace) -> list[str]:
-    """The `--ros-args -p name:=value ...` that give the recorder node these options."""
+    """The `--ros-args -p name:=value ...` that give the recorder node these options; a
+    `UsageError` (a ValueError, exit code 2) for a --custom-data that is not KEY=VALUE."""
     for pair in args.custom_data:
         if "=" not in pair or not pair.partition("=")[0].strip():
-            raise ValueError(f"--custom-data {pair!r} is not KEY=VALUE")
+            raise UsageError(f"--custom-data {pair!r} is not KEY=VALUE")
     params = {
         # a ROS array parameter cannot be empty: [""] is the recorder's "none"
         "output": args.output, "topics": args.topics or [""], "all_topics": args.all,
@@ -90,19 +91,16 @@ def ros_arguments(args: argparse.Namespace) -> list[str]:
 
 
 def run(args: argparse.Namespace, extra_ros_args: list[str] | None = None) -> int:
+    node_args = ["tbm-rig-record", *ros_arguments(args), *(extra_ros_args or [])]   # refused before ROS starts
     from tbm_rig_ros.nodes import recorder
-    try:
-        ros_args = ros_arguments(args)
-    except ValueError as exc:
-        print(f"{_PROG}: {exc}")
-        return 2
-    return recorder.main(["tbm-rig-record", *ros_args, *(extra_ros_args or [])])
+    return recorder.main(node_args)
 
 
 def main(argv: list[str] | None = None) -> int:
     import sys
     argv, extra = split_ros_args(sys.argv[1:] if argv is None else argv)
-    return run(standalone_parser(_PROG, __doc__, add_arguments).parse_args(argv), extra)
+    args = standalone_parser(_PROG, __doc__, add_arguments).parse_args(argv)
+    return run_verb(_PROG, lambda parsed: run(parsed, extra), args)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from pathlib import Path
+
+from tbm_rig_ros.cli._common import UsageError
+
+__all__ = ["UsageError", "only_names", "prepare", "register", "run"]
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -27,10 +30,6 @@ def register(sub) -> argparse.ArgumentParser:
     return up
 
 
-class UsageError(ValueError):
-    """A combination of options or a value that `up` refuses (exit code 2)."""
-
-
 def only_names(values: list[str]) -> list[str]:
     """The node names of repeated, comma-separated `--only` values; `UsageError` for an empty one."""
     names = []
@@ -44,12 +43,8 @@ def only_names(values: list[str]) -> list[str]:
 
 def run(args) -> int:
     from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
-    from tbm_rig_ros.launch import GraphError, load_graph, run_graph
-    try:
-        graph, lines = prepare(load_graph(args.graph or DEFAULT_GRAPH), args)
-    except (GraphError, OSError, UsageError) as exc:
-        print(f"tbm-rig up: {exc}", file=sys.stderr)
-        return 2
+    from tbm_rig_ros.launch import load_graph, run_graph
+    graph, lines = prepare(load_graph(args.graph or DEFAULT_GRAPH), args)  # GraphError, UsageError: exit 2
     if lines:
         print("\n".join(f"[up] {line}" for line in lines), flush=True)
     return run_graph(graph)

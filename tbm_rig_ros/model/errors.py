@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import math
 
+from tbm_rig_ros.errors import EXIT_USAGE, RigError
+
 __all__ = ["ModelInputError", "require_in_range", "require_positive"]
 
 
-class ModelInputError(ValueError):
+class ModelInputError(RigError, ValueError):
     """An input to the model is outside its allowed range.
 
-    The message names the field, the allowed range and the bad value.
+    The message names the field, the allowed range and the bad value. Bad input: exit code 2.
     """
+
+    exit_code = EXIT_USAGE
 
 
 def require_in_range(name: str, value: float, low: float, high: float) -> float:

@@ -48,7 +48,7 @@ def test_paper_report_bad_bag_gives_one_clear_line(tmp_path):
     result = subprocess.run([sys.executable, "-m", "tbm_rig_ros.cli", "analyse", str(SAMPLE_BAG),
                              str(tmp_path / "nope"), "--out", str(tmp_path / "out")],
                             capture_output=True, text=True, timeout=120)
-    assert result.returncode == 1
+    assert result.returncode == 2
     assert "tbm-rig analyse: cannot read bag" in result.stderr and "nope" in result.stderr
     assert "Traceback" not in result.stderr
 
@@ -62,6 +62,6 @@ def test_blocker_really_blocks(tmp_path):
 def test_missing_bag_gives_one_clear_line(tmp_path):
     result = subprocess.run([sys.executable, "-m", "tbm_rig_ros.cli", "analyse", str(tmp_path / "nope")],
                             capture_output=True, text=True, timeout=60)
-    assert result.returncode == 1
+    assert result.returncode == 2
     assert result.stderr.startswith("tbm-rig analyse: cannot read bag")
     assert "Traceback" not in result.stderr

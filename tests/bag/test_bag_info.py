@@ -88,7 +88,7 @@ def test_wrong_schema_is_one_clear_bag_error(tmp_path, run_quickly, capsys, case
             run_quickly(action)
         assert str(file) in str(info.value) and "/bad" in str(info.value)
     assert sorted(p.name for p in (tmp_path / "w").iterdir()) == ["w_0.mcap"]  # untouched
-    assert cli_bag.main(["info", str(tmp_path / "w")]) == 1
+    assert cli_bag.main(["info", str(tmp_path / "w")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and str(file) in err and "Traceback" not in err
 
@@ -114,7 +114,7 @@ def test_bad_files_give_one_line_errors(tmp_path, make_two_topic_bag, run_quickl
     with pytest.raises(BagError) as info:
         run_quickly(lambda: bag_info(path))
     assert str(file) in str(info.value)
-    assert cli_bag.main(["info", str(path)]) == 1
+    assert cli_bag.main(["info", str(path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and str(file) in err and "Traceback" not in err
 

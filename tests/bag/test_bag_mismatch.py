@@ -100,7 +100,7 @@ def test_analyse(mismatched, capsys):
         load_run(path)
     assert isinstance(info.value, AnalysisError) and isinstance(info.value, UnreadableBagError)
     expect_clear(info.value.__cause__, path, detail)
-    assert cli.main(["analyse", str(path)]) == 1
+    assert cli.main(["analyse", str(path)]) == 2
     err = one_line(capsys.readouterr().err)
     assert err.startswith("tbm-rig analyse: cannot read bag") and detail in err
 
@@ -110,7 +110,7 @@ def test_bag_info(mismatched, capsys):
     with pytest.raises(BagError) as info:
         bag_info(path)
     expect_clear(info.value, path, detail)
-    assert cli_bag.main(["info", str(path)]) == 1
+    assert cli_bag.main(["info", str(path)]) == 2
     assert detail in one_line(capsys.readouterr().err)
 
 
@@ -136,7 +136,7 @@ def test_recover(mismatched, capsys):
         recover_bag(path)
     expect_clear(info.value, path, detail)
     assert {p.name: p.read_bytes() for p in path.iterdir()} == before  # untouched
-    assert cli_bag.main(["recover", str(path)]) == 1
+    assert cli_bag.main(["recover", str(path)]) == 2
     assert detail in one_line(capsys.readouterr().err)
 
 
@@ -201,10 +201,10 @@ def test_damaged_bag_on_every_reading_path(damaged, capsys):
     where = f"{file} is corrupt (chunk at byte {offset}): chunk fails its CRC"
     run = load_run(path)  # the analyser reads up to the damage (issue 17) and says where it stopped
     assert run.stopped is not None and where in run.stopped.reason and run.stopped.byte_offset == offset
-    assert cli.main(["analyse", str(path)]) == 1  # what precedes the damage holds no hold to compare
+    assert cli.main(["analyse", str(path)]) == 2  # what precedes the damage holds no hold to compare
     err = one_line(capsys.readouterr().err)
     assert "never held a set-point" in err and "incomplete bag: read up to the damage" in err and where in err
-    assert cli_bag.main(["info", str(path)]) == 1
+    assert cli_bag.main(["info", str(path)]) == 2
     assert where in one_line(capsys.readouterr().err)
     with BagReader(path) as bag:
         play.check_bag(bag, list(bag.topics))  # the first chunks are fine ...

@@ -194,6 +194,6 @@ def test_cli_recover(killed, capsys, tmp_path):
     assert "rebuilt" in capsys.readouterr().out
     assert cli_bag.main(["bag", "recover", str(path)]) == 0
     assert "nothing changed" in capsys.readouterr().out
-    assert cli_bag.main(["recover", str(tmp_path / "nope")]) == 1
+    assert cli_bag.main(["recover", str(tmp_path / "nope")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "does not exist" in err

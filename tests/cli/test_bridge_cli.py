@@ -38,7 +38,8 @@ def test_a_port_outside_0_65535_is_refused_by_the_parser(capsys):
 ])
 def test_a_bad_topic_or_host_exits_2_naming_it(capsys, argv, message):
     assert main(argv) == 2
-    assert message in capsys.readouterr().out
+    err = capsys.readouterr().err                   # errors go to stderr, as every verb's
+    assert err.startswith("tbm-rig bridge: ") and message in err
 
 
 def test_the_verb_is_listed(capsys):

@@ -44,7 +44,7 @@ def test_calibrate_thermal_writes_a_profile_file_the_analyser_reads(bag, tmp_pat
 def test_calibrate_refuses_a_bag_without_a_usable_hold(tmp_path, capsys):
     plc = plc_states([Step(10, 0, 20), Step(30, 3000, 20)], 1.0)
     bag = write_bag(tmp_path / "short", BagSpec(plc=plc, probe=recorded_probe(plc, RigParameters())))
-    assert main(["calibrate", "thermal", str(bag), "--out", str(tmp_path / "x.yaml")]) == 1
+    assert main(["calibrate", "thermal", str(bag), "--out", str(tmp_path / "x.yaml")]) == 2   # a bag it cannot use
     err = capsys.readouterr().err
     assert err.startswith("tbm-rig calibrate: ") and "no usable hold or cool-down" in err
     assert len(err.strip().splitlines()) == 1 and not (tmp_path / "x.yaml").exists()
@@ -53,7 +53,7 @@ def test_calibrate_refuses_a_bag_without_a_usable_hold(tmp_path, capsys):
 def test_analyse_refuses_a_bad_profile_file_in_one_line(bag, tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text("base: physical\nprovenance: x\nparameters: {thermal.hub_ambient: 2}\n")
-    assert main(["analyse", str(bag), "--profile-file", str(bad)]) == 1
+    assert main(["analyse", str(bag), "--profile-file", str(bad)]) == 2     # a bad input file
     err = capsys.readouterr().err
     assert "tbm-rig analyse: " in err and "'thermal.hub_ambient' names no model parameter" in err
 

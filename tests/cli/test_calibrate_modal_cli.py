@@ -80,7 +80,7 @@ def test_a_base_structure_file_is_the_one_updated(bag, tmp_path, capsys):
 def test_a_bag_without_accelerometer_data_is_refused(tmp_path, capsys):
     bag = write_bag(tmp_path / "plc_only", BagSpec(plc=plc_states([Step(5, 0, 20)], 1.0)))
     out = tmp_path / "s.yaml"
-    assert main(["calibrate", "modal", str(bag), "--out", str(out)]) == 1
+    assert main(["calibrate", "modal", str(bag), "--out", str(out)]) == 2              # a bag it cannot use
     err = _error_line(capsys)
     assert f"bag {bag} holds no accelerometer data" in err
     assert "accelerometer topics (tbm_rig_msgs/msg/AccelBlock)" in err
@@ -96,17 +96,17 @@ def test_a_bag_without_accelerometer_data_is_refused(tmp_path, capsys):
 ])
 def test_bad_arguments_are_refused_before_the_bag_is_read(arguments, message, tmp_path, capsys):
     missing = tmp_path / "no_such_bag"
-    assert main(["calibrate", "modal", str(missing), "--out", str(tmp_path / "s.yaml"), *arguments]) == 1
+    assert main(["calibrate", "modal", str(missing), "--out", str(tmp_path / "s.yaml"), *arguments]) == 2
     err = _error_line(capsys)
     assert message in err and str(missing) not in err
 
 
 def test_a_missing_bag_and_a_bad_base_file_are_refused_in_one_line(bag, tmp_path, capsys):
-    assert main(["calibrate", "modal", str(tmp_path / "nothing"), "--out", str(tmp_path / "s.yaml")]) == 1
+    assert main(["calibrate", "modal", str(tmp_path / "nothing"), "--out", str(tmp_path / "s.yaml")]) == 2
     assert "nothing" in _error_line(capsys)
     bad = tmp_path / "bad.yaml"
     bad.write_text("modes: []\n")
-    assert main(["calibrate", "modal", str(bag), "--out", str(tmp_path / "s.yaml"), "--base-structure", str(bad)]) == 1
+    assert main(["calibrate", "modal", str(bag), "--out", str(tmp_path / "s.yaml"), "--base-structure", str(bad)]) == 2
     assert "'modes' must be a non-empty list" in _error_line(capsys)
 
 

@@ -82,7 +82,7 @@ def test_the_cli_reports_an_invalid_graph(tmp_path: Path, capsys) -> None:
     graph = tmp_path / "graph.yaml"
     graph.write_text("name: rig\nnodes: [{name: plc}]\n")
 
-    assert cli.main(["experiment", "--out", str(tmp_path / "out"), "--graph", str(graph)]) == 1
+    assert cli.main(["experiment", "--out", str(tmp_path / "out"), "--graph", str(graph)]) == 2
     assert "FAILED: " in capsys.readouterr().err
 
 
