@@ -47,6 +47,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     _restore_sigint()
+    _sigterm_stops_as_ctrl_c()
     return run_verb(f"tbm-rig {args.verb}", args.func, args)
 
 
@@ -56,6 +57,18 @@ def _parser() -> argparse.ArgumentParser:
     for verb in VERBS:
         importlib.import_module(f"tbm_rig_ros.cli.{verb}").register(sub)
     return parser
+
+
+def _sigterm_stops_as_ctrl_c() -> None:
+    """SIGTERM stops a verb as Ctrl-C does (KeyboardInterrupt: context managers run, a graph is
+    stopped by its launcher and its bag closed, exit 130). Python's default for SIGTERM ends the
+    process at once: `tbm-rig experiment` then left its graph's nodes running (a soak found six
+    orphans publishing into the next run's ROS domain). `up` routes it to its launcher itself."""
+    signal.signal(signal.SIGTERM, _interrupt)
+
+
+def _interrupt(_signum: int, _frame: object) -> None:
+    raise KeyboardInterrupt
 
 
 def _restore_sigint() -> None:

@@ -13,12 +13,14 @@ import importlib.util
 import io
 import os
 import random
+import re
 import signal
 import sys
 import time
 from pathlib import Path
 
 import pytest
+from published_counts import assert_everything_published_is_recorded
 from publishers import record
 from waiting import ChildProcess, wait_until
 
@@ -231,3 +233,25 @@ def test_messages_published_before_the_recorder_came_are_counted_apart_from_miss
     custom = read_metadata(bag).custom_data
     assert (custom["recorder.published./early/t"], custom["recorder.before_recording./early/t"],
             custom["recorder.missing./early/t"], custom["recorder.written./early/t"]) == ("10", "5", "0", "5"), custom
+
+
+def test_sigterm_to_an_experiment_stops_its_graph_and_keeps_every_message(ros_env, tmp_path):
+    out = tmp_path / "exp"
+    with ChildProcess.python("-m", "tbm_rig_ros.cli", "experiment", "--out", str(out), env=ros_env) as child:
+        child.wait_for_line(r"\[experiment\] rig time", timeout_s=120)
+        child.proc.send_signal(signal.SIGTERM)
+        assert child.proc.wait(timeout=60) == 130, child.output()
+    output = child.output()
+    pids = [int(p) for p in re.findall(r"\[launcher\] node '\w+' started \(pid (\d+)\)", output)]
+    assert len(pids) == 6 and not [p for p in pids if _alive(p)], output[-3000:]
+    assert "tbm-rig: interrupted" in output
+    logged = assert_everything_published_is_recorded(out / "bag", output)
+    assert len(logged) == 7, logged
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
