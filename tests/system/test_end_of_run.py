@@ -42,10 +42,18 @@ SOAK_MODES = ("sigint", "programme", "sigint", "programme", "sigint")
 SOAK_SEED = 20261224
 
 
+def _hog_processes() -> int:
+    """Busy processes that, with this test's graph, keep every core loaded: one per core, less the
+    other pytest-xdist worker's (it runs CPU-bound tests meanwhile: a third busy process would push
+    its timing asserts, such as the model's step budget, past their headroom)."""
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    return max(1, (os.cpu_count() or 2) - (workers - 1))
+
+
 def test_runs_stopped_at_random_moments_under_load_record_every_published_message(ros_env, tmp_path):
     rng = random.Random(SOAK_SEED)
     domain = int(ros_env["ROS_DOMAIN_ID"])
-    with soak.CpuHog(os.cpu_count() or 2) as hog:
+    with soak.CpuHog(_hog_processes()) as hog:
         results = [soak.soak_once(tmp_path / f"run_{i}", domain, rng, mode) for i, mode in enumerate(SOAK_MODES)]
         assert hog.busy(), "the CPU hog stopped"
     lines = "\n".join(r.line() for r in results)
