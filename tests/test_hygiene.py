@@ -16,13 +16,32 @@ def offending(pattern: str) -> list[str]:
             if regex.search(line)]
 
 
+XFAIL_CALL = re.compile(r"xfail\((?:[^()]|\([^()]*\))*\)")
+BARE_XFAIL = re.compile(r"(?:mark\.xfail|pytest\.xfail)\b(?!\()")   # @pytest.mark.xfail with no arguments
+
+
+def xfail_problems(name: str, text: str) -> list[str]:
+    """Each xfail in `text` that is bare, not strict, or does not name what it raises; and every
+    imperative `pytest.xfail(...)` (it cannot be strict)."""
+    bad = [f"{name}: bare {m.group(0)}" for m in BARE_XFAIL.finditer(text)]
+    bad += [f"{name}: {m.group(0)[:60]}" for m in XFAIL_CALL.finditer(text)
+            if "strict=True" not in m.group(0) or "raises=" not in m.group(0)
+            or text[max(0, m.start() - 7):m.start()] == "pytest."]
+    return bad
+
+
 def test_every_xfail_is_strict_and_names_what_it_raises():
-    decorators = []
-    for p in SOURCES:
-        text = p.read_text(encoding="utf-8")
-        decorators += [(p, m.group(0)) for m in re.finditer(r"xfail\((?:[^()]|\([^()]*\))*\)", text)]
-    bad = [f"{p.name}: {d[:60]}" for p, d in decorators if "strict=True" not in d or "raises=" not in d]
-    assert decorators and not bad
+    texts = {str(p.relative_to(TESTS)): p.read_text(encoding="utf-8") for p in SOURCES}
+    assert texts and any(XFAIL_CALL.search(t) for t in texts.values())
+    assert [bad for name, text in texts.items() for bad in xfail_problems(name, text)] == []
+
+
+def test_the_xfail_check_catches_a_bare_a_lax_and_an_imperative_xfail():
+    assert xfail_problems("t.py", "@pytest.mark.xfail\ndef test(): ...") == ["t.py: bare mark.xfail"]
+    assert xfail_problems("t.py", "@pytest.mark.xfail(raises=ValueError)") == ["t.py: xfail(raises=ValueError)"]
+    assert xfail_problems("t.py", "@pytest.mark.xfail(strict=True)") == ["t.py: xfail(strict=True)"]
+    assert xfail_problems("t.py", "    pytest.xfail(strict=True, raises=X)") == ["t.py: xfail(strict=True, raises=X)"]
+    assert xfail_problems("t.py", "@pytest.mark.xfail(strict=True, raises=AssertionError, reason='x')") == []
 
 
 ENVIRONMENT_SKIPS = {"system/test_two_hosts.py"}
