@@ -52,3 +52,11 @@ def test_custom_data_keys():
     assert accounting_custom_data({"/t": counts}) == {
         "recorder.received./t": "3", "recorder.written./t": "3", "recorder.lost./t": "1",
         "recorder.publishers./t": "2"}
+
+
+def test_a_late_sample_does_not_move_the_publishers_last_number_back():
+    # 5 reveals 2, 3, 4 as lost; the late 3 is received, not a loss, and leaves the last at 5, so 6
+    # follows without a gap: 3 lost. A rule that moved the last back to 3 would count 4, 5 again (5).
+    counts = counts_of([(A, 1), (A, 5), (A, 3), (A, 6)])
+    assert (counts.received, counts.lost, counts.last_sequence_by_publisher[A]) == (4, 3, 6)
+    assert counts.first_sequence_by_publisher[A] == 1 and counts.lost_by_publisher[A] == 3
