@@ -14,7 +14,7 @@
   the writer's last sequence number.
 - **Ordered stop** (`finish`, called by `runtime.run_node` on SIGINT/SIGTERM before the node
   closes): publishing stops (a later ``publish`` is dropped, not counted), held messages go out
-  once their readers have matched (at most `END_WAIT_S`; else they are dropped, not published),
+  once their readers have matched (at most `GATE_AT_END_S`; else they are dropped, unpublished),
   the counts go out on `contract.PUBLISHED_REPORT`, and, if a recorder reads that topic, the
   node keeps its writers and spins until the recorder's answer on `contract.TAKEN_REPORT` names
   it (at most `END_WAIT_S` + `PUBLISHER_MARGIN_S`). Only then are the writers destroyed.
@@ -43,6 +43,10 @@ from tbm_rig_ros.transport.published_check import PUBLISHED_LINE
 
 REPORT_QOS = rclpy_qos(contract.REPORT_QOS)
 GATE_POLL_S = 0.02  # how often held messages look for their readers (wall s)
+GATE_AT_END_S = 1.0
+"""At the end of a run, how long held messages wait for their readers before they are dropped:
+well inside the recorder's END_WAIT_S, so that the report reaches a recorder still waiting (with
+the same 3.5 s both ways a recorder gave up just before the report came)."""
 HOLD_MAX = 100_000  # held messages per topic beyond which the gate opens (memory bound)
 ACK_WAIT_S = 1.0
 """Without a recorder to answer, how long the node waits in all for its reliable readers to
@@ -136,8 +140,10 @@ class Publications:
         return counted
 
     def readers_matched(self, publisher, need: int) -> bool:
+        """`need` reader nodes in the graph (a node its discovery info has not named yet counted by
+        its DDS participant), and the writer matched to every subscription the graph shows."""
         subscriptions = self._node.get_subscriptions_info_by_topic(publisher.topic_name)
-        nodes = {(s.node_namespace, s.node_name) for s in subscriptions if UNKNOWN_NODE not in s.node_name}
+        nodes = {_reader_node(s) for s in subscriptions}
         return len(nodes) >= need and publisher.get_subscription_count() >= len(subscriptions)
 
     def _poll_gates(self) -> None:
@@ -172,19 +178,19 @@ class Publications:
         on TAKEN_REPORT: a bridge or an echo reading the reports is none), wait for its answer;
         then log the counts."""
         self.finishing = True
-        self._release_or_drop(spin_once)
+        started = time.monotonic()
+        self._release_or_drop(spin_once, started + GATE_AT_END_S)
         self.report_pub.publish(_report_message(self.report(), self._node))
         recorder = self._recorder_present()
-        deadline = time.monotonic() + END_WAIT_S + PUBLISHER_MARGIN_S
+        deadline = started + END_WAIT_S + PUBLISHER_MARGIN_S
         while recorder and self.answer is None and time.monotonic() < deadline and self._recorder_present():
             spin_once(0.02)
         self._log(recorder)
 
-    def _release_or_drop(self, spin_once: Callable[[float], None]) -> None:
-        """Publish what is held once its readers have matched (waiting at most END_WAIT_S); what
-        is still held then is dropped, not published, and said so: sent to readers that have not
+    def _release_or_drop(self, spin_once: Callable[[float], None], deadline: float) -> None:
+        """Publish what is held once its readers have matched (waiting until `deadline`); what
+        is still held then is dropped unpublished and said so: sent to readers that have not
         matched, it would be published and lost (a run stopped 1.2 s after its start lost 6)."""
-        deadline = time.monotonic() + END_WAIT_S
         closed = [pub for pub in self.counted_publishers if pub.held and not pub.open()]
         while closed and time.monotonic() < deadline:
             spin_once(0.02)
@@ -220,6 +226,16 @@ class Publications:
             except Exception:  # noqa: BLE001 - the context is already shut down
                 acked = False
         return acked
+
+
+PARTICIPANT_PREFIX_BYTES = 12  # a DDS GUID's prefix names its participant (the rest, the endpoint)
+
+
+def _reader_node(info) -> tuple:
+    """A subscription's node: its name, or while rmw does not know it yet, its participant."""
+    if UNKNOWN_NODE in info.node_name:
+        return ("participant", bytes(info.endpoint_gid[:PARTICIPANT_PREFIX_BYTES]))
+    return ("node", info.node_namespace, info.node_name)
 
 
 def _report_message(report: PublisherReport, node: Node) -> DiagnosticArray:
