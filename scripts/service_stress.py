@@ -9,7 +9,8 @@ a fresh client: a new rclpy context (a new DDS participant, discovered from noth
 client, which waits for the service (`service_is_ready`) and calls at once, cycling through
 `--services`. `--mode raw` sends once and waits `--reply-timeout-s` (what a plain rclpy client
 does; shows the drop); `--mode retry` calls as the conductor does
-(`tbm_rig_ros.experiment.service_calls.call_service`, the same request id on every attempt).
+(`tbm_rig_ros.experiment.service_calls.call_service`, the same request id on every attempt, a
+new client after every two unanswered attempts on one: `recreated` counts the calls that needed one).
 
 Prints one summary line per executor and, with `--json`, writes the results. Exits 1 when any call
 was unanswered, or when a client saw another server of its service (`servers_seen_max` > 1: a
@@ -49,6 +50,7 @@ class Call:
     reply_s: float      # the first request sent until the reply (or the give-up)
     servers: int        # servers of the service this client saw (1 unless a foreign graph shares the domain)
     error: str = ""
+    clients: int = 1    # clients the call used (more than 1: call_service re-created it)
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,8 @@ class Summary:
     unanswered_unexecuted: int  # unanswered calls whose request id the server never logged
     unsent_logged: int          # replies the server reported as not sent
     repeats_answered: int       # requests the server answered from its request log
+    recreated: int              # calls that needed a re-created client (answered or not)
+    recreated_answered: int     # of those, the answered
     servers_seen_max: int       # most servers of one service a client saw (1: no foreign server)
     discover_s_median: float
     discover_s_max: float
@@ -150,16 +154,19 @@ def _timed_call(executor, client_node, client, request, service, request_id, mod
     spin_until(executor, client.service_is_ready, 60.0, f"service {client.srv_name}")
     discovered = time.monotonic()
     servers = client_node.count_services(client.srv_name)
+    clients = [client]
     try:
         if mode == "raw":
             future = client.call_async(request)
             spin_until(executor, future.done, reply_timeout_s, f"reply from {client.srv_name}")
         else:
-            call_service(executor, client, request, timeout_s=reply_timeout_s)
+            call_service(executor, client_node, client, request, timeout_s=reply_timeout_s,
+                         on_new_client=lambda _old, new: clients.append(new))
         answered, error = True, ""
     except ConductorError as exc:
         answered, error = False, str(exc)
-    return Call(service, request_id, answered, discovered - start, time.monotonic() - discovered, servers, error)
+    return Call(service, request_id, answered, discovered - start, time.monotonic() - discovered, servers, error,
+                len(clients))
 
 
 def run_worker(first: int, count: int, services: list[str], namespace: str, mode: str,
@@ -215,7 +222,9 @@ def summarise(executor: str, mode: str, calls: list[Call], server_log: str, wall
     unsent = sum(UNSENT_MARK in line or RMW_UNSENT_MARK in line for line in server_log.splitlines())
     repeats = server_log.count("(a repeat: answered as before)")
     unexecuted = sum(not c.answered and bool(c.request_id) and c.request_id not in server_log for c in calls)
+    recreated = [c for c in calls if c.clients > 1]
     return Summary(executor, mode, len(calls), answered, len(calls) - answered, unexecuted, unsent, repeats,
+                   len(recreated), sum(c.answered for c in recreated),
                    max((c.servers for c in calls), default=0),
                    round(median(discover), 4), round(max(discover, default=float("nan")), 4),
                    round(median(reply), 4), round(max(reply, default=float("nan")), 4), round(wall_s, 2))

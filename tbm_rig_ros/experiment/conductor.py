@@ -84,7 +84,12 @@ class Conductor:
         spin_until(self.executor, condition, timeout_s, what, self.alive)
 
     def call(self, client, request, timeout_s: float = 30.0):
-        return call_service(self.executor, client, request, timeout_s, self.alive)
+        def rebind(old, new) -> None:  # the client attribute keeps naming the live client
+            for name in ("run_client", "start_client", "stop_client", "estop_client"):
+                if getattr(self, name) is old:
+                    setattr(self, name, new)
+        return call_service(self.executor, self.node, client, request, timeout_s, self.alive,
+                            on_new_client=rebind)
 
     def wait_until_wired(self, recorded: list[str], timeout_s: float) -> None:
         """Services up, and in two consecutive recorder reports every recorded topic has a

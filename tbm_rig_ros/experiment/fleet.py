@@ -87,7 +87,8 @@ class Fleet:
     def _start(self, ns: str, deadline: float, timeout_s: float) -> str:
         while True:
             request = Command.Request(request_id=new_request_id(self.node.get_name()))
-            reply = call_service(self.executor, self.starts[ns], request, timeout_s, self.alive)
+            reply = call_service(self.executor, self.node, self.starts[ns], request, timeout_s, self.alive,
+                                 on_new_client=lambda _old, new, ns=ns: self.starts.__setitem__(ns, new))
             if reply.success:
                 return reply.message
             if PROBE_NOT_CONNECTED not in reply.message or time.monotonic() > deadline:
