@@ -53,6 +53,9 @@ def check_published(bag: Path, output: str, topics: Iterable[str] | None = None)
     problems = [f"{t}: published {logged.get(t)}, recorded {recorded.get(t, 0)}"
                 for t in wanted if logged.get(t) != recorded.get(t, 0)]
     for t in wanted:
+        if logged.get(t) == 0 and recorded.get(t, 0) == 0 and f"recorder.published.{t}" not in custom:
+            continue  # nothing published: a recorder stopped before it discovered the node has no count
+
         expected = {"published": str(logged.get(t)), "missing": "0", "before_recording": "0"}
         problems += [f"{t}: custom data recorder.{key}.{t}={custom.get(f'recorder.{key}.{t}')!r}, "
                      f"expected {value!r}" for key, value in expected.items()

@@ -63,3 +63,10 @@ def test_a_topic_missing_from_the_bag_and_an_unreported_publisher_are_named(tmp_
 def test_no_logged_count_is_a_problem(tmp_path):
     bag = bag_of(tmp_path / "b", {"/rig/bearing/state": 3}, {})
     assert check_published(bag, "nothing here") == ["no publisher logged its count"]
+
+
+def test_a_topic_with_nothing_published_needs_no_count_from_the_recorder(tmp_path):
+    # a run stopped before the recorder discovered the probe: it published 0, the bag holds 0
+    output = OUTPUT + "[thermo_body] published /rig/sensors/thermo_body/temperature: 0 messages\n"
+    bag = bag_of(tmp_path / "b", {"/rig/bearing/state": 3, "/rig/plc/state": 2}, verdict("3", "2"))
+    assert check_published(bag, output) == []
