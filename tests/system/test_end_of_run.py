@@ -59,7 +59,10 @@ def test_runs_stopped_at_random_moments_under_load_record_every_published_messag
     lines = "\n".join(r.line() for r in results)
     print(lines)
     assert all(r.passed for r in results), lines
-    assert all(r.messages > 100 for r in results), lines
+    # a programme always runs to its end; a SIGINT soon after the start under load may come before
+    # the first step (then nothing is published, and nothing may be missing: still checked above)
+    assert all(r.messages > 100 for r in results if r.mode == "programme"), lines
+    assert sum(r.messages for r in results) > 2000, lines
 
 
 def _rig(tmp_path: Path) -> GraphSpec:
