@@ -28,6 +28,7 @@ pytestmark = pytest.mark.system
 TOPIC = "/load/accel"
 BURST = 60  # per 10 ms: 6 000 msg/s
 SEED = 20261217
+RUNS = 24  # issue 10 asked for at least 20 SIGINTs; every sixth run is a SIGTERM
 
 
 def mcap_counts(bag: Path) -> tuple[int, int]:
@@ -74,8 +75,8 @@ def test_sigint_at_random_moments_under_load_leaves_counts_that_agree(tmp_path, 
     results = []
     with publisher(TOPIC, 0.0, ros_env, burst=BURST) as pub:
         pub.wait_for_line("publishing", timeout_s=30)
-        for run in range(12):
-            number = signal.SIGTERM if run % 6 == 5 else signal.SIGINT
+        for run in range(RUNS):
+            number = signal.SIGTERM if run % 6 == 5 else signal.SIGINT  # 20 SIGINT, 4 SIGTERM
             bag = tmp_path / f"run{run}"
             with record(ros_env, "-o", str(bag), TOPIC, "--max-bag-size", "200000") as rec:
                 rec.wait_for_line(rf"subscribed {TOPIC}", timeout_s=30)
@@ -91,7 +92,7 @@ def test_sigint_at_random_moments_under_load_leaves_counts_that_agree(tmp_path, 
             assert "Traceback" not in output and "KeyboardInterrupt" not in output, output
             results.append(check_bag(bag))
     print("signal runs:", results)
-    assert len(results) == 12 and all(r["messages"] > 400 for r in results)  # ≥ one 200 kB file
+    assert len(results) == RUNS and all(r["messages"] > 400 for r in results)  # ≥ one 200 kB file
     ages = sorted(r["max_unflushed_age_ms"] for r in results)
     print(f"longest wait for a flush under load: median {ages[len(ages) // 2]} ms, max {ages[-1]} ms")
     assert ages[-1] <= 1e3 * FLUSH_BOUND_S, ages  # default flush period 0.25 s
