@@ -98,33 +98,44 @@ def _recorded_some(sink: io.StringIO) -> bool:
     return "subscribed /rig/sensors/dh5980_y/accel" in sink.getvalue()
 
 
-# A node of ours that says it published 10 messages on /fake/t, of which it sent 7: the three
-# "lost" are what the recorder must find missing (the stand-in for a lost tail).
-OVERCOUNTING_NODE = r"""
+# A node of ours (`nodes.publications`) that publishes AccelBlocks on one topic from a 50 ms
+# timer: the tests' stand-ins differ only in their name, topic and tick.
+COUNTING_NODE = r"""
 import sys
-import time
 from rclpy.node import Node
 from tbm_rig_msgs.msg import AccelBlock
 from tbm_rig_ros.nodes.publications import Publications
 from tbm_rig_ros.nodes.qos import DATA_QOS
 from tbm_rig_ros.nodes.runtime import run_node
 
-class Overcounting(Node):
+class Stand_in(Node):
     def __init__(self):
-        super().__init__("fake")
+        super().__init__("{name}")
         self.publications = Publications(self)
-        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "/fake/t", DATA_QOS))
+        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "{topic}", DATA_QOS))
         self.create_timer(0.05, self.tick)
 
     def tick(self):
-        if self.pub.count < 7 and self.pub.get_subscription_count() > 0:
-            self.pub.publish(AccelBlock(sequence=self.pub.count + 1))
-            if self.pub.count == 7:
-                print("sent 7", flush=True)
-                self.pub.count = 10
-
-sys.exit(run_node(Overcounting))
+{tick}
+sys.exit(run_node(Stand_in))
 """
+
+
+def counting_node(name: str, topic: str, tick: str) -> str:
+    """The stand-in's script; `tick` is its timer's body (at one indent level, 4 spaces)."""
+    body = "\n".join("        " + line for line in tick.strip("\n").splitlines())
+    return COUNTING_NODE.format(name=name, topic=topic, tick=body)
+
+
+# A node of ours that says it published 10 messages on /fake/t, of which it sent 7: the three
+# "lost" are what the recorder must find missing (the stand-in for a lost tail).
+OVERCOUNTING_NODE = counting_node("fake", "/fake/t", """
+if self.pub.count < 7 and self.pub.get_subscription_count() > 0:
+    self.pub.publish(AccelBlock(sequence=self.pub.count + 1))
+    if self.pub.count == 7:
+        print("sent 7", flush=True)
+        self.pub.count = 10
+""")
 
 
 def test_a_message_reported_and_not_taken_fails_the_recorder_by_topic_and_count(ros_env, tmp_path):
@@ -163,29 +174,12 @@ def test_the_launcher_names_a_recorder_whose_bag_is_not_complete(ros_env, tmp_pa
 
 # A node of ours whose topic waits for two reader nodes, of which only the recorder comes: its
 # messages stay held, and the run is stopped before the gate opens.
-GATED_NODE = r"""
-import sys
-from rclpy.node import Node
-from tbm_rig_msgs.msg import AccelBlock
-from tbm_rig_ros.nodes.publications import Publications
-from tbm_rig_ros.nodes.qos import DATA_QOS
-from tbm_rig_ros.nodes.runtime import run_node
-
-class Gated(Node):
-    def __init__(self):
-        super().__init__("gated")
-        self.publications = Publications(self)
-        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "/gated/t", DATA_QOS))
-        self.create_timer(0.05, self.tick)
-
-    def tick(self):
-        if len(self.pub.held) < 5:
-            self.pub.publish(AccelBlock())
-            if len(self.pub.held) == 5:
-                print("held 5", flush=True)
-
-sys.exit(run_node(Gated))
-"""
+GATED_NODE = counting_node("gated", "/gated/t", """
+if len(self.pub.held) < 5:
+    self.pub.publish(AccelBlock())
+    if len(self.pub.held) == 5:
+        print("held 5", flush=True)
+""")
 
 
 def test_a_run_stopped_before_the_readers_matched_drops_the_held_messages_unpublished(ros_env, tmp_path):
@@ -207,28 +201,11 @@ def test_a_run_stopped_before_the_readers_matched_drops_the_held_messages_unpubl
 
 # A node of ours with no start gate (no recorder in its graph) that publishes before any recorder
 # runs: 5 messages, then 5 more once a reader has matched.
-EARLY_NODE = r"""
-import sys
-from rclpy.node import Node
-from tbm_rig_msgs.msg import AccelBlock
-from tbm_rig_ros.nodes.publications import Publications
-from tbm_rig_ros.nodes.qos import DATA_QOS
-from tbm_rig_ros.nodes.runtime import run_node
-
-class Early(Node):
-    def __init__(self):
-        super().__init__("early")
-        self.publications = Publications(self)
-        self.pub = self.publications.counted(self.create_publisher(AccelBlock, "/early/t", DATA_QOS))
-        self.create_timer(0.05, self.tick)
-
-    def tick(self):
-        if self.pub.count < 5 or (self.pub.count < 10 and self.pub.get_subscription_count() > 0):
-            self.pub.publish(AccelBlock(sequence=self.pub.count + 1))
-            print(f"sent {self.pub.count}", flush=True)
-
-sys.exit(run_node(Early))
-"""
+EARLY_NODE = counting_node("early", "/early/t", """
+if self.pub.count < 5 or (self.pub.count < 10 and self.pub.get_subscription_count() > 0):
+    self.pub.publish(AccelBlock(sequence=self.pub.count + 1))
+    print(f"sent {self.pub.count}", flush=True)
+""")
 
 
 def test_messages_published_before_the_recorder_came_are_counted_apart_from_missing(ros_env, tmp_path):
