@@ -36,12 +36,15 @@ def test_every_xfail_is_strict_and_names_what_it_raises():
     assert [bad for name, text in texts.items() for bad in xfail_problems(name, text)] == []
 
 
+XF = "xf" + "ail"  # the planted texts are spelt so that no reader of this file takes them for marks
+
+
 def test_the_xfail_check_catches_a_bare_a_lax_and_an_imperative_xfail():
-    assert xfail_problems("t.py", "@pytest.mark.xfail\ndef test(): ...") == ["t.py: bare mark.xfail"]
-    assert xfail_problems("t.py", "@pytest.mark.xfail(raises=ValueError)") == ["t.py: xfail(raises=ValueError)"]
-    assert xfail_problems("t.py", "@pytest.mark.xfail(strict=True)") == ["t.py: xfail(strict=True)"]
-    assert xfail_problems("t.py", "    pytest.xfail(strict=True, raises=X)") == ["t.py: xfail(strict=True, raises=X)"]
-    assert xfail_problems("t.py", "@pytest.mark.xfail(strict=True, raises=AssertionError, reason='x')") == []
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}\ndef test(): ...") == ["t.py: bare mark.xfail"]
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}(raises=ValueError)") == ["t.py: xfail(raises=ValueError)"]
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}(strict=True)") == ["t.py: xfail(strict=True)"]
+    assert xfail_problems("t.py", f"    pytest.{XF}(strict=True, raises=X)") == ["t.py: xfail(strict=True, raises=X)"]
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}(strict=True, raises=AssertionError, reason='x')") == []
 
 
 ENVIRONMENT_SKIPS = {"system/test_two_hosts.py"}

@@ -17,15 +17,9 @@ from tbm_rig_ros.transport.end_of_run import format_gates
 
 from .graph import GraphSpec, NodeSpec
 
-__all__ = ["GATE_PARAMETER", "reader_nodes", "recorders_of", "sim_time", "subscriber_gates",
-           "with_start_gates"]
+__all__ = ["GATE_PARAMETER", "reader_nodes", "sim_time", "subscriber_gates", "with_start_gates"]
 
 GATE_PARAMETER = "await_subscribers"
-
-
-def recorders_of(graph: GraphSpec, topic: str) -> int:
-    """How many recorders of ``graph`` record ``topic`` (listed, or ``all_topics``)."""
-    return sum(1 for node in graph.nodes if contract.role(node.module).records and _records(node, topic))
 
 
 def subscriber_gates(node: NodeSpec, whole: GraphSpec) -> dict[str, int]:

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 from tbm_rig_ros import contract
 
-from .gates import recorders_of, sim_time, with_start_gates
+from .gates import reader_nodes, sim_time, with_start_gates
 from .graph import GraphSpec, NodeSpec
 
 __all__ = ["SplitGraph", "split_graph", "start_gate"]
@@ -117,8 +117,7 @@ def split_graph(graph: GraphSpec, only: Iterable[str], env: Mapping[str, str]) -
 
 def start_gate(graph: GraphSpec) -> dict[str, int]:
     """How many nodes of the whole graph read each topic of the start gate (recorders too)."""
-    return {name: len(contract.readers(graph.nodes, topic)) + recorders_of(graph, topic)
-            for name, topic in START_GATE.items()}
+    return {name: len(reader_nodes(graph, topic)) for name, topic in START_GATE.items()}
 
 
 def _gated(node: NodeSpec, gate: Mapping[str, int]) -> NodeSpec:

@@ -34,14 +34,13 @@ from rclpy.node import Node
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
-from tbm_rig_ros.nodes.qos import rclpy_qos
+from tbm_rig_ros.nodes.qos import REPORT_QOS
 from tbm_rig_ros.nodes.rcl_take import publisher_gid
 from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PUBLISHER_MARGIN_S, UNKNOWN_NODE,
                                               PublisherReport, parse_gates)
 from tbm_rig_ros.transport.errors import SelectionError
 from tbm_rig_ros.transport.published_check import PUBLISHED_LINE
 
-REPORT_QOS = rclpy_qos(contract.REPORT_QOS)
 GATE_POLL_S = 0.02  # how often held messages look for their readers (wall s)
 GATE_AT_END_S = 1.0
 """At the end of a run, how long held messages wait for their readers before they are dropped:

@@ -3,7 +3,7 @@
     rclpy_qos(contract.DATA_QOS)           contract.Qos / bag.QosProfile → rclpy QoSProfile
     bag_qos_profiles(publishers)           what the graph reports → bag.QosProfile records
 
-`DATA_QOS`, `CLOCK_QOS` and `STATUS_QOS` are the contract's profiles (`tbm_rig_ros.contract`)
+`DATA_QOS`, `CLOCK_QOS`, `STATUS_QOS` and `REPORT_QOS` are the contract's profiles (`tbm_rig_ros.contract`)
 in rclpy's terms, for the nodes' publishers and subscriptions.
 """
 
@@ -64,3 +64,4 @@ def _ns(duration) -> int:
 DATA_QOS = rclpy_qos(contract.DATA_QOS)
 CLOCK_QOS = rclpy_qos(contract.CLOCK_QOS)
 STATUS_QOS = rclpy_qos(contract.STATUS_QOS)
+REPORT_QOS = rclpy_qos(contract.REPORT_QOS)

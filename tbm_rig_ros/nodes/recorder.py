@@ -51,7 +51,7 @@ from rclpy.parameter import Parameter
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.bag import BagError, BagWriter, PartialWrite
-from tbm_rig_ros.nodes.qos import CLOCK_QOS, STATUS_QOS, bag_qos_profiles, rclpy_qos
+from tbm_rig_ros.nodes.qos import CLOCK_QOS, REPORT_QOS, STATUS_QOS, bag_qos_profiles, rclpy_qos
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.rcl_take import SerializedTaker
 from tbm_rig_ros.nodes.runtime import message_class, run_node
@@ -144,9 +144,8 @@ class RecorderNode(Node):
         self.ledger = RecordingLedger()
         self.answered: dict[str, str] = {}
         self.end_wait_s = 0.0
-        report_qos = rclpy_qos(contract.REPORT_QOS)
-        self.taken_pub = self.create_publisher(DiagnosticArray, contract.TAKEN_REPORT, report_qos)
-        self.create_subscription(DiagnosticArray, contract.PUBLISHED_REPORT, self._on_report, report_qos)
+        self.taken_pub = self.create_publisher(DiagnosticArray, contract.TAKEN_REPORT, REPORT_QOS)
+        self.create_subscription(DiagnosticArray, contract.PUBLISHED_REPORT, self._on_report, REPORT_QOS)
         self._discover()
         self.get_logger().info(f"recording to {self.output}")
 
@@ -181,7 +180,6 @@ class RecorderNode(Node):
                 self.get_logger().error(f"end-of-run report refused: {exc}")
                 continue
             self.ledger.on_report(report)
-        self._learn_writers()
         self._answer(final=False)
 
     def _answer(self, final: bool) -> None:
@@ -211,7 +209,6 @@ class RecorderNode(Node):
         self._discover()
         while self._pending() and time.monotonic() - started < END_WAIT_S:
             spin_once(0.02)
-            self._learn_writers()
             self._answer(final=False)
         self.end_wait_s = time.monotonic() - started
 

@@ -20,7 +20,6 @@ class TopicCounts:
 
     received: int = 0
     written: int = 0
-    lost: int = 0
     last_sequence_by_publisher: dict[bytes, int] = field(default_factory=dict)
     first_sequence_by_publisher: dict[bytes, int] = field(default_factory=dict)
     lost_by_publisher: dict[bytes, int] = field(default_factory=dict)
@@ -36,11 +35,15 @@ class TopicCounts:
         if last is None:
             self.first_sequence_by_publisher[publisher_gid] = sequence
         elif last != SEQUENCE_UNSUPPORTED and sequence > last + 1:
-            self.lost += sequence - last - 1
             self.lost_by_publisher[publisher_gid] = self.lost_by_publisher.get(publisher_gid, 0) \
                 + sequence - last - 1
         if last is None or sequence > last:
             self.last_sequence_by_publisher[publisher_gid] = sequence
+
+    @property
+    def lost(self) -> int:
+        """Messages lost in gaps, over every publisher."""
+        return sum(self.lost_by_publisher.values())
 
     @property
     def publishers(self) -> int:

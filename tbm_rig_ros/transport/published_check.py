@@ -14,7 +14,7 @@ from collections import Counter
 from collections.abc import Iterable
 from pathlib import Path
 
-from tbm_rig_ros.bag import BagReader
+from tbm_rig_ros.bag import BagReader, read_metadata
 
 __all__ = ["PUBLISHED_LINE", "bag_counts", "check_published", "logged_counts"]
 
@@ -37,16 +37,11 @@ def bag_counts(bag: Path) -> dict[str, int]:
         return dict(Counter(m.topic for m in reader.messages()))
 
 
-def bag_custom_data(bag: Path) -> dict[str, str]:
-    with BagReader(bag) as reader:
-        return dict(reader.metadata.custom_data)
-
-
 def check_published(bag: Path, output: str, topics: Iterable[str] | None = None) -> list[str]:
     """What breaks the equality, one line each (empty: every message each publisher logged is
     in the bag, and the recorder reported nothing missing, early or unreported), for the topics
     the publishers logged (or `topics`)."""
-    logged, recorded, custom = logged_counts(output), bag_counts(bag), bag_custom_data(bag)
+    logged, recorded, custom = logged_counts(output), bag_counts(bag), dict(read_metadata(bag).custom_data)
     wanted = sorted(logged if topics is None else topics)
     if not wanted:
         return ["no publisher logged its count"]
