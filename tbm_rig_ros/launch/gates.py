@@ -1,10 +1,10 @@
 """The start gate of every publisher in a graph with a recorder (pure: a `GraphSpec` transformation).
 
 ``with_start_gates(graph, whole)`` gives each node of ``graph`` that publishes rig topics the
-``await_subscribers`` parameter (`nodes.publications`): for each topic it publishes, how many
-nodes of the ``whole`` graph read it, recorders included; for /clock also every node on sim
-time (rclpy's time source reads it). The node then holds that topic's messages until that many
-nodes subscribe to it and its writer has matched every subscription, so that a recorder (or a
+``await_subscribers`` parameter (`nodes.publications`): for each topic it publishes, the nodes
+of the ``whole`` graph that read it, by fully qualified name, recorders included; for /clock
+also every node on sim time (rclpy's time source reads it). The node then holds that topic's
+messages until those nodes subscribe to it and its writer has matched every subscription, so that a recorder (or a
 sensor) that subscribes seconds after the first step still gets the first message. A graph
 without a recorder is left alone, as is a node that sets the parameter itself.
 """
@@ -22,9 +22,11 @@ __all__ = ["GATE_PARAMETER", "reader_nodes", "sim_time", "subscriber_gates", "wi
 GATE_PARAMETER = "await_subscribers"
 
 
-def subscriber_gates(node: NodeSpec, whole: GraphSpec) -> dict[str, int]:
-    """{topic: reader nodes in ``whole``} for each topic ``node`` publishes."""
-    return {topic: len(reader_nodes(whole, topic)) for topic, _type in contract.published(node, sim_time(whole))}
+def subscriber_gates(node: NodeSpec, whole: GraphSpec) -> dict[str, set[str]]:
+    """{topic: the fully qualified names of its reader nodes in ``whole``} for each topic ``node``
+    publishes."""
+    return {topic: {"/" + label for label in reader_nodes(whole, topic)}
+            for topic, _type in contract.published(node, sim_time(whole))}
 
 
 def reader_nodes(whole: GraphSpec, topic: str) -> set[str]:

@@ -190,23 +190,26 @@ def published_custom_data(verdicts: Mapping[str, NodeVerdict],
 
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"  # rmw's name for a node whose discovery info has not come
 GATE_SEPARATOR = "="
+NODE_SEPARATOR = ","
 
 
-def parse_gates(values: Iterable[str]) -> dict[str, int]:
-    """``["/rig/plc/state=2", …]`` (the `await_subscribers` parameter) → {topic: readers};
-    `SelectionError` naming an entry that is not ``/topic=N`` with N in 0–1000."""
+def parse_gates(values: Iterable[str]) -> dict[str, frozenset[str]]:
+    """``["/rig/plc/state=/bearing_sim,/recorder", …]`` (the `await_subscribers` parameter) →
+    {topic: the fully qualified names of its reader nodes}; `SelectionError` naming an entry that
+    is not ``/topic=/node[,/node...]``."""
     gates = {}
     for value in values:
         if not value:
             continue
-        topic, sep, number = value.rpartition(GATE_SEPARATOR)
-        if not sep or not topic.startswith("/") or not number.isdigit() or int(number) > 1000:
-            raise SelectionError(f"await_subscribers entry {value!r} refused: allowed '/topic=N' "
-                                 "with N in 0–1000")
-        gates[topic] = int(number)
+        topic, sep, names = value.partition(GATE_SEPARATOR)
+        nodes = frozenset(names.split(NODE_SEPARATOR)) if names else frozenset()
+        if not sep or not topic.startswith("/") or not nodes or not all(n.startswith("/") and len(n) > 1 for n in nodes):
+            raise SelectionError(f"await_subscribers entry {value!r} refused: allowed "
+                                 "'/topic=/node[,/node...]' (fully qualified node names)")
+        gates[topic] = nodes
     return gates
 
 
-def format_gates(gates: Mapping[str, int]) -> list[str]:
-    """{topic: readers} → the `await_subscribers` parameter's strings."""
-    return [f"{topic}{GATE_SEPARATOR}{n}" for topic, n in sorted(gates.items())]
+def format_gates(gates: Mapping[str, Iterable[str]]) -> list[str]:
+    """{topic: reader node names} → the `await_subscribers` parameter's strings."""
+    return [f"{topic}{GATE_SEPARATOR}{NODE_SEPARATOR.join(sorted(nodes))}" for topic, nodes in sorted(gates.items())]

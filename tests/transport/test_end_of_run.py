@@ -126,10 +126,10 @@ def test_a_malformed_report_is_refused_by_name(node, pairs, match):
 
 
 def test_gates_round_trip_and_bad_entries_are_named():
-    gates = {"/rig/plc/state": 2, "/clock": 3}
+    gates = {"/rig/plc/state": frozenset({"/recorder", "/bearing_sim"}), "/clock": frozenset({"/plc"})}
     assert parse_gates(format_gates(gates)) == gates
-    assert format_gates(gates) == ["/clock=3", "/rig/plc/state=2"]
+    assert format_gates(gates) == ["/clock=/plc", "/rig/plc/state=/bearing_sim,/recorder"]
     assert parse_gates([""]) == {}
-    for bad in ("rig/plc/state=2", "/rig/plc/state", "/t=-1", "/t=1001"):
+    for bad in ("rig/plc/state=/plc", "/rig/plc/state", "/t=2", "/t=", "/t=/plc,recorder", "/t=/"):
         with pytest.raises(SelectionError, match=rf"await_subscribers entry '{bad}' refused: allowed"):
             parse_gates([bad])
