@@ -1,10 +1,12 @@
 """The start gate of every publisher in a graph with a recorder (pure: a `GraphSpec` transformation).
 
 ``with_start_gates(graph, whole)`` gives each node of ``graph`` that publishes rig topics the
-``await_subscribers`` parameter (`nodes.publications`): for each topic it publishes, the nodes
-of the ``whole`` graph that read it, by fully qualified name, recorders included; for /clock
-also every node on sim time (rclpy's time source reads it). The node then holds that topic's
-messages until those nodes subscribe to it and its writer has matched every subscription, so that a recorder (or a
+``await_subscribers`` parameter (`nodes.publications`): for each topic it publishes, how many
+nodes of the ``whole`` graph read it, recorders included (for /clock also every node on sim
+time: rclpy's time source reads it), and the recorders among them by name. The node then holds
+that topic's messages until that many nodes subscribe to it, the recorders among them (a reader
+from outside the graph must not stand in for one; a device standing in for a node is counted),
+and its writer has matched every subscription, so that a recorder (or a
 sensor) that subscribes seconds after the first step still gets the first message. A graph
 without a recorder is left alone, as is a node that sets the parameter itself.
 """
@@ -13,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 
 from tbm_rig_ros import contract
-from tbm_rig_ros.transport.end_of_run import format_gates
+from tbm_rig_ros.transport.end_of_run import Gate, format_gates
 
 from .graph import GraphSpec, NodeSpec
 
@@ -22,11 +24,15 @@ __all__ = ["GATE_PARAMETER", "reader_nodes", "sim_time", "subscriber_gates", "wi
 GATE_PARAMETER = "await_subscribers"
 
 
-def subscriber_gates(node: NodeSpec, whole: GraphSpec) -> dict[str, set[str]]:
-    """{topic: the fully qualified names of its reader nodes in ``whole``} for each topic ``node``
-    publishes."""
-    return {topic: {"/" + label for label in reader_nodes(whole, topic)}
-            for topic, _type in contract.published(node, sim_time(whole))}
+def subscriber_gates(node: NodeSpec, whole: GraphSpec) -> dict[str, Gate]:
+    """{topic: its reader nodes in ``whole``, counted, and its recorders among them by fully
+    qualified name} for each topic ``node`` publishes."""
+    recorders = {n.label for n in whole.nodes if contract.role(n.module).records}
+    gates = {}
+    for topic, _type in contract.published(node, sim_time(whole)):
+        readers = reader_nodes(whole, topic)
+        gates[topic] = Gate(len(readers), frozenset("/" + label for label in readers & recorders))
+    return gates
 
 
 def reader_nodes(whole: GraphSpec, topic: str) -> set[str]:
@@ -69,7 +75,7 @@ def with_start_gates(graph: GraphSpec, whole: GraphSpec | None = None) -> GraphS
 def _gated(node: NodeSpec, whole: GraphSpec) -> NodeSpec:
     if GATE_PARAMETER in node.parameters or not contract.role(node.module).publishes:
         return node
-    gates = {t: n for t, n in subscriber_gates(node, whole).items() if n}
+    gates = {t: g for t, g in subscriber_gates(node, whole).items() if g.readers}
     if not gates:
         return node
     return dataclasses.replace(node, parameters={**node.parameters, GATE_PARAMETER: format_gates(gates)})

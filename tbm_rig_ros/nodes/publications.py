@@ -5,9 +5,9 @@
 
 - **Start gate.** The ``await_subscribers`` parameter (``["/rig/plc/state=2", …]``, set by the
   launcher for every node of a graph with a recorder: the nodes of the whole graph that read
-  the topic, by name, recorders included, `launch.gates`) holds each message of a topic in order
-  until those nodes subscribe to it and its writer has matched each of their subscriptions, and
-  then publishes them, stamps untouched. So a recorder that subscribes seconds
+  the topic, counted, and the recorders among them by name, `launch.gates`) holds each message of
+  a topic in order until that many nodes subscribe to it, the recorders among them, and its writer
+  has matched each of their subscriptions, and then publishes them, stamps untouched. So a recorder that subscribes seconds
   after the first step still gets the first message. After ``await_subscribers_timeout_sec``
   (wall) the held messages go out anyway, with a warning: they are "published before recording".
 - **Count.** Each publish counts; DDS numbers a writer's samples 1, 2, 3 …, so the count is also
@@ -36,7 +36,7 @@ from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import REPORT_QOS
 from tbm_rig_ros.nodes.rcl_take import publisher_gid
-from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PUBLISHER_MARGIN_S, UNKNOWN_NODE,
+from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PUBLISHER_MARGIN_S, UNKNOWN_NODE, Gate,
                                               PublisherReport, parse_gates)
 from tbm_rig_ros.transport.errors import SelectionError
 from tbm_rig_ros.transport.published_check import PUBLISHED_LINE
@@ -60,9 +60,10 @@ def _check_gates(values: list[str]) -> None:
 
 
 SPECS = [
-    ParamSpec("await_subscribers", [""], "hold each topic's messages until these nodes subscribe to "
-              "it and the writer has matched them: '/topic=/node[,/node...]' entries (the launcher sets "
-              "them in a graph with a recorder)", check=_check_gates, read_only=True),
+    ParamSpec("await_subscribers", [""], "hold each topic's messages until N nodes subscribe to it, "
+              "the named recorders among them, and the writer has matched them: "
+              "'/topic=N[:/recorder,...]' entries (the launcher sets them in a graph with a recorder)",
+              check=_check_gates, read_only=True),
     ParamSpec("await_subscribers_timeout_sec", 30.0, "wall time after which held messages are "
               "published even without their readers", 0.0, 3600.0, read_only=True),
 ]
@@ -72,7 +73,7 @@ class Counted:
     """A publisher that counts what it publishes, holds it behind the start gate, and refuses
     to publish once the node is finishing."""
 
-    def __init__(self, publisher, owner: Publications, need: frozenset[str]) -> None:
+    def __init__(self, publisher, owner: Publications, need: Gate | None) -> None:
         self._publisher = publisher
         self._owner = owner
         self.need = need
@@ -96,16 +97,14 @@ class Counted:
         self.count += 1
 
     def open(self) -> bool:
-        """Whether the gate is open (then it stays open): every node in `need` subscribes to the
-        topic in the graph, and the writer has matched every subscription the graph shows (a
-        node such as the PLC on sim time has two on /clock: its own and its time source's)."""
-        if self.need and self._owner.readers_matched(self._publisher, self.need):
-            self.need = frozenset()
-        return not self.need
+        """Whether the gate is open (then it stays open): `need` holds (see `readers_matched`)."""
+        if self.need is not None and self._owner.readers_matched(self._publisher, self.need):
+            self.need = None
+        return self.need is None
 
     def release(self) -> None:
         """Publish what is held, in order, and open the gate for good."""
-        self.need = frozenset()
+        self.need = None
         while self.held:
             self._send(self.held.popleft())
 
@@ -134,17 +133,20 @@ class Publications:
 
     def counted(self, publisher) -> Counted:
         """`publisher` counted, behind its topic's start gate (``await_subscribers``)."""
-        counted = Counted(publisher, self, self.gates.get(publisher.topic_name, frozenset()))
+        counted = Counted(publisher, self, self.gates.get(publisher.topic_name))
         self.counted_publishers.append(counted)
         return counted
 
-    def readers_matched(self, publisher, need: frozenset[str]) -> bool:
-        """Every node in `need` (fully qualified names) subscribes in the graph, and the writer
-        has matched every subscription the graph shows. By name, not by count: a reader from
-        outside the graph (a conductor, an echo) must not stand in for the recorder."""
+    def readers_matched(self, publisher, need: Gate) -> bool:
+        """`need.readers` reader nodes in the graph (one rmw has not named yet counted by its DDS
+        participant), every recorder of `need` among them by name, and the writer matched to
+        every subscription the graph shows (the PLC on sim time has two on /clock: its own and its
+        time source's)."""
         subscriptions = self._node.get_subscriptions_info_by_topic(publisher.topic_name)
         named = {_node_name(s) for s in subscriptions if UNKNOWN_NODE not in s.node_name}
-        return need <= named and publisher.get_subscription_count() >= len(subscriptions)
+        nodes = {_reader_node(s) for s in subscriptions}
+        return (len(nodes) >= need.readers and need.recorders <= named
+                and publisher.get_subscription_count() >= len(subscriptions))
 
     def _poll_gates(self) -> None:
         timed_out = time.monotonic() - self._since > self.params["await_subscribers_timeout_sec"]
@@ -157,7 +159,7 @@ class Publications:
     def warn_open(self, pub: Counted, why: str) -> None:
         matched = pub.get_subscription_count()
         self._node.get_logger().warn(
-            f"{pub.topic_name}: {why} with {matched} readers matched, awaiting {', '.join(sorted(pub.need))}; publishing "
+            f"{pub.topic_name}: {why} with {matched} readers matched, awaiting {pub.need.text() if pub.need else 'none'}; publishing "
             f"the {len(pub.held)} held messages (a reader that has not matched misses them)")
 
     def report(self) -> PublisherReport:
@@ -201,7 +203,7 @@ class Publications:
             elif pub.held:
                 self._node.get_logger().warn(
                     f"{pub.topic_name}: {len(pub.held)} messages held for readers that never matched "
-                    f"(awaiting {', '.join(sorted(pub.need))}) are dropped, not published")
+                    f"(awaiting {pub.need.text() if pub.need else 'none'}) are dropped, not published")
                 pub.held.clear()
 
     def _recorder_present(self) -> bool:
@@ -231,6 +233,16 @@ class Publications:
 def _node_name(info) -> str:
     """The fully qualified name of a graph endpoint's node."""
     return info.node_namespace.rstrip("/") + "/" + info.node_name
+
+
+PARTICIPANT_PREFIX_BYTES = 12  # a DDS GUID's prefix names its participant (the rest, the endpoint)
+
+
+def _reader_node(info) -> tuple:
+    """A subscription's node: its name, or while rmw does not know it yet, its participant."""
+    if UNKNOWN_NODE in info.node_name:
+        return ("participant", bytes(info.endpoint_gid[:PARTICIPANT_PREFIX_BYTES]))
+    return ("node", _node_name(info))
 
 
 def _report_message(report: PublisherReport, node: Node) -> DiagnosticArray:

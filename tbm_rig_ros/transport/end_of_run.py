@@ -30,7 +30,7 @@ from types import MappingProxyType
 from tbm_rig_ros.transport.accounting import TopicCounts
 from tbm_rig_ros.transport.errors import SelectionError
 
-__all__ = ["END_WAIT_S", "NodeVerdict", "PublisherReport", "RecordingLedger", "format_gates",
+__all__ = ["END_WAIT_S", "Gate", "NodeVerdict", "PublisherReport", "RecordingLedger", "format_gates",
            "parse_gates", "published_custom_data"]
 
 END_WAIT_S = 3.5
@@ -191,25 +191,44 @@ def published_custom_data(verdicts: Mapping[str, NodeVerdict],
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"  # rmw's name for a node whose discovery info has not come
 GATE_SEPARATOR = "="
 NODE_SEPARATOR = ","
+RECORDERS_SEPARATOR = ":"
 
 
-def parse_gates(values: Iterable[str]) -> dict[str, frozenset[str]]:
-    """``["/rig/plc/state=/bearing_sim,/recorder", …]`` (the `await_subscribers` parameter) →
-    {topic: the fully qualified names of its reader nodes}; `SelectionError` naming an entry that
-    is not ``/topic=/node[,/node...]``."""
+@dataclass(frozen=True)
+class Gate:
+    """What a topic's messages wait for: `readers` reader nodes (counted: a device standing in for
+    a node has a name of its own) among which every one of `recorders` (named: a reader from
+    outside the graph, a conductor or an echo, must not stand in for the recorder)."""
+
+    readers: int
+    recorders: frozenset[str] = frozenset()
+
+    def text(self) -> str:
+        return f"{self.readers} readers" + (f", {', '.join(sorted(self.recorders))} among them"
+                                           if self.recorders else "")
+
+
+def parse_gates(values: Iterable[str]) -> dict[str, Gate]:
+    """``["/rig/plc/state=2:/recorder", "/clock=5", …]`` (the `await_subscribers` parameter) →
+    {topic: Gate}; `SelectionError` naming an entry that is not ``/topic=N[:/node[,/node...]]``
+    with N in 1–1000."""
     gates = {}
     for value in values:
         if not value:
             continue
-        topic, sep, names = value.partition(GATE_SEPARATOR)
-        nodes = frozenset(names.split(NODE_SEPARATOR)) if names else frozenset()
-        if not sep or not topic.startswith("/") or not nodes or not all(n.startswith("/") and len(n) > 1 for n in nodes):
+        topic, sep, rest = value.partition(GATE_SEPARATOR)
+        number, _, names = rest.partition(RECORDERS_SEPARATOR)
+        recorders = frozenset(names.split(NODE_SEPARATOR)) if names else frozenset()
+        if (not sep or not topic.startswith("/") or not number.isdigit() or not 1 <= int(number) <= 1000
+                or not all(n.startswith("/") and len(n) > 1 for n in recorders)):
             raise SelectionError(f"await_subscribers entry {value!r} refused: allowed "
-                                 "'/topic=/node[,/node...]' (fully qualified node names)")
-        gates[topic] = nodes
+                                 "'/topic=N[:/recorder[,/recorder...]]' with N in 1–1000")
+        gates[topic] = Gate(int(number), recorders)
     return gates
 
 
-def format_gates(gates: Mapping[str, Iterable[str]]) -> list[str]:
-    """{topic: reader node names} → the `await_subscribers` parameter's strings."""
-    return [f"{topic}{GATE_SEPARATOR}{NODE_SEPARATOR.join(sorted(nodes))}" for topic, nodes in sorted(gates.items())]
+def format_gates(gates: Mapping[str, Gate]) -> list[str]:
+    """{topic: Gate} → the `await_subscribers` parameter's strings."""
+    return [f"{topic}{GATE_SEPARATOR}{g.readers}"
+            + (RECORDERS_SEPARATOR + NODE_SEPARATOR.join(sorted(g.recorders)) if g.recorders else "")
+            for topic, g in sorted(gates.items())]

@@ -14,13 +14,11 @@ def test_every_publisher_waits_for_each_of_its_readers():
     got = gates(with_start_gates(load_graph(DEFAULT_GRAPH)))
     assert got == {
         # /clock: the PLC, both accelerometers and the probe (sim time: their time sources) and the recorder
-        "bearing_sim": ["/clock=/dh5980_x,/dh5980_y,/plc,/recorder,/thermo_body",
-                        "/rig/bearing/state=/recorder,/thermo_body",
-                        "/rig/bearing/vibration=/dh5980_x,/dh5980_y,/recorder"],
-        "plc": ["/rig/plc/state=/bearing_sim,/recorder"],
-        "dh5980_x": ["/rig/sensors/dh5980_x/accel=/recorder"],
-        "dh5980_y": ["/rig/sensors/dh5980_y/accel=/recorder"],
-        "thermo_body": ["/rig/sensors/thermo_body/temperature=/plc,/recorder"],
+        "bearing_sim": ["/clock=5:/recorder", "/rig/bearing/state=2:/recorder", "/rig/bearing/vibration=3:/recorder"],
+        "plc": ["/rig/plc/state=2:/recorder"],
+        "dh5980_x": ["/rig/sensors/dh5980_x/accel=1:/recorder"],
+        "dh5980_y": ["/rig/sensors/dh5980_y/accel=1:/recorder"],
+        "thermo_body": ["/rig/sensors/thermo_body/temperature=2:/recorder"],
         "recorder": None,
     }
 
@@ -31,14 +29,13 @@ def test_a_graph_without_a_recorder_is_not_gated():
 
 
 def test_a_gate_the_graph_sets_is_kept():
-    graph = load_graph(DEFAULT_GRAPH).with_parameters("plc", {GATE_PARAMETER: ["/rig/plc/state=/recorder"]})
-    assert gates(with_start_gates(graph))["plc"] == ["/rig/plc/state=/recorder"]
+    graph = load_graph(DEFAULT_GRAPH).with_parameters("plc", {GATE_PARAMETER: ["/rig/plc/state=1"]})
+    assert gates(with_start_gates(graph))["plc"] == ["/rig/plc/state=1"]
 
 
 def test_each_rig_waits_in_its_own_namespace():
     got = gates(with_start_gates(many_rigs(load_graph(DEFAULT_GRAPH), 2)))
     # on the wall clock the simulator publishes no /clock
-    assert got["cutter_02/bearing_sim"] == [
-        "/cutter_02/rig/bearing/state=/cutter_02/thermo_body,/recorder",
-        "/cutter_02/rig/bearing/vibration=/cutter_02/dh5980_x,/cutter_02/dh5980_y,/recorder"]
-    assert got["cutter_01/plc"] == ["/cutter_01/rig/plc/state=/cutter_01/bearing_sim,/recorder"]
+    assert got["cutter_02/bearing_sim"] == ["/cutter_02/rig/bearing/state=2:/recorder",
+                                            "/cutter_02/rig/bearing/vibration=3:/recorder"]
+    assert got["cutter_01/plc"] == ["/cutter_01/rig/plc/state=2:/recorder"]

@@ -65,12 +65,11 @@ def test_each_publisher_of_a_split_waits_for_its_readers_in_the_whole_graph(rig:
     # each accelerometer only by the recorder, the probe by the PLC and the recorder, /clock by
     # every node on sim time (the PLC, both accelerometers, the probe) and the recorder
     gates = {**here, **there}
-    assert gates["plc"] == ["/rig/plc/state=/bearing_sim,/recorder"]
-    assert gates["dh5980_x"] == ["/rig/sensors/dh5980_x/accel=/recorder"]
-    assert gates["thermo_body"] == ["/rig/sensors/thermo_body/temperature=/plc,/recorder"]
-    assert gates["bearing_sim"] == ["/clock=/dh5980_x,/dh5980_y,/plc,/recorder,/thermo_body",
-                                    "/rig/bearing/state=/recorder,/thermo_body",
-                                    "/rig/bearing/vibration=/dh5980_x,/dh5980_y,/recorder"]
+    assert gates["plc"] == ["/rig/plc/state=2:/recorder"]
+    assert gates["dh5980_x"] == ["/rig/sensors/dh5980_x/accel=1:/recorder"]
+    assert gates["thermo_body"] == ["/rig/sensors/thermo_body/temperature=2:/recorder"]
+    assert gates["bearing_sim"] == ["/clock=5:/recorder", "/rig/bearing/state=2:/recorder",
+                                    "/rig/bearing/vibration=3:/recorder"]
     assert gates["recorder"] is None
 
 

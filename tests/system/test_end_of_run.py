@@ -172,7 +172,7 @@ def test_the_launcher_names_a_recorder_whose_bag_is_not_complete(ros_env, tmp_pa
     assert "missing /fake/t: 3 of 10" in sink.getvalue()
 
 
-# A node of ours whose topic waits for the recorder and a reader node that never comes: its
+# A node of ours whose topic waits for two reader nodes, of which only the recorder comes: its
 # messages stay held, and the run is stopped before the gate opens.
 GATED_NODE = counting_node("gated", "/gated/t", """
 if len(self.pub.held) < 5:
@@ -185,7 +185,7 @@ if len(self.pub.held) < 5:
 def test_a_run_stopped_before_the_readers_matched_drops_the_held_messages_unpublished(ros_env, tmp_path):
     bag = tmp_path / "bag"
     with record(ros_env, "-o", str(bag), "/gated/t") as recorder, \
-            ChildProcess.python("-c", GATED_NODE, "--ros-args", "-p", "await_subscribers:=['/gated/t=/recorder,/absent_reader']",
+            ChildProcess.python("-c", GATED_NODE, "--ros-args", "-p", "await_subscribers:=['/gated/t=2:/recorder']",
                                 env=ros_env) as node:
         node.wait_for_line(r"held 5", timeout_s=60)
         recorder.wait_for_line(r"subscribed /gated/t", timeout_s=60)
@@ -193,8 +193,8 @@ def test_a_run_stopped_before_the_readers_matched_drops_the_held_messages_unpubl
         recorder.proc.send_signal(signal.SIGINT)
         assert node.proc.wait(timeout=30) == 0 and recorder.proc.wait(timeout=30) == 0, \
             node.output() + recorder.output()
-    assert "/gated/t: 5 messages held for readers that never matched (awaiting /absent_reader, /recorder) are " \
-        "dropped" in node.output()
+    assert "/gated/t: 5 messages held for readers that never matched (awaiting 2 readers, /recorder among them) " \
+        "are dropped" in node.output()
     assert "published /gated/t: 0 messages" in node.output(), node.output()
     custom = read_metadata(bag).custom_data
     assert (custom["recorder.published./gated/t"], custom["recorder.missing./gated/t"]) == ("0", "0"), custom

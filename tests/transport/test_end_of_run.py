@@ -3,7 +3,7 @@
 import pytest
 
 from tbm_rig_ros.transport.accounting import TopicCounts
-from tbm_rig_ros.transport.end_of_run import (PublisherReport, RecordingLedger, format_gates,
+from tbm_rig_ros.transport.end_of_run import (Gate, PublisherReport, RecordingLedger, format_gates,
                                               parse_gates, published_custom_data)
 from tbm_rig_ros.transport.errors import SelectionError
 
@@ -126,10 +126,10 @@ def test_a_malformed_report_is_refused_by_name(node, pairs, match):
 
 
 def test_gates_round_trip_and_bad_entries_are_named():
-    gates = {"/rig/plc/state": frozenset({"/recorder", "/bearing_sim"}), "/clock": frozenset({"/plc"})}
+    gates = {"/rig/plc/state": Gate(2, frozenset({"/recorder"})), "/clock": Gate(5)}
     assert parse_gates(format_gates(gates)) == gates
-    assert format_gates(gates) == ["/clock=/plc", "/rig/plc/state=/bearing_sim,/recorder"]
+    assert format_gates(gates) == ["/clock=5", "/rig/plc/state=2:/recorder"]
     assert parse_gates([""]) == {}
-    for bad in ("rig/plc/state=/plc", "/rig/plc/state", "/t=2", "/t=", "/t=/plc,recorder", "/t=/"):
+    for bad in ("rig/plc/state=2", "/rig/plc/state", "/t=0", "/t=1001", "/t=", "/t=2:recorder", "/t=2:/"):
         with pytest.raises(SelectionError, match=rf"await_subscribers entry '{bad}' refused: allowed"):
             parse_gates([bad])
