@@ -31,6 +31,7 @@ from .thermal import Node, ThermalNetwork
 from .thermal_displacement import thermal_displacement
 
 __all__ = [
+    "CURVES_INTERFERENCE_UM",
     "FIG9_DURATION_S",
     "FIG9_STEP_S",
     "FIG10_LOADS_N",
@@ -51,6 +52,9 @@ FIG9_STEP_S = 10.0
 STEADY_FRACTION = 0.95
 """'Steady' = the node has covered this fraction of its rise from the cold start."""
 MAX_TIME_STEPS = 100_000
+CURVES_INTERFERENCE_UM = 30.0
+"""The fit of Figs 9-11 (which state none): assumed to be the rig's installed one, the paper's
+optimum of Sec. 3.4 (30 µm)."""
 
 
 def _frozen(values: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -179,7 +183,7 @@ def _steady(params: RigParameters, ops: list[OperatingPoint]) -> tuple[np.ndarra
 
 
 def temperatures_vs_load(params: RigParameters, loads_n: Sequence[float] = FIG10_LOADS_N,
-                         speed_rpm: float = 20.0, interference_um: float = 30.0,
+                         speed_rpm: float = 20.0, interference_um: float = CURVES_INTERFERENCE_UM,
                          ambient_c: float | None = None) -> TemperatureCurves:
     """Steady temperature of every node versus cutter load (Fig. 10)."""
     ops = _operating_points(params, loads_n, speed_rpm, interference_um, ambient_c)
@@ -192,7 +196,7 @@ def temperatures_vs_load(params: RigParameters, loads_n: Sequence[float] = FIG10
 
 def temperature_rise_vs_time(params: RigParameters, load_n: float, duration_s: float = FIG9_DURATION_S,
                              step_s: float = FIG9_STEP_S, speed_rpm: float = 20.0,
-                             ambient_c: float | None = None, interference_um: float = 30.0) -> TimeCurves:
+                             ambient_c: float | None = None, interference_um: float = CURVES_INTERFERENCE_UM) -> TimeCurves:
     """Temperatures from a cold start at one load, by exact steps of ``step_s`` (Fig. 9), with the
     heat of the steady state held constant."""
     op = _operating_points(params, [load_n], speed_rpm, interference_um, ambient_c)[0]
@@ -219,7 +223,7 @@ def temperature_rise_vs_time(params: RigParameters, load_n: float, duration_s: f
 
 def thermal_displacement_vs_load(params: RigParameters, loads_n: Sequence[float] = FIG10_LOADS_N,
                                  speed_rpm: float = 20.0, ambient_c: float | None = None,
-                                 interference_um: float = 30.0) -> DisplacementCurves:
+                                 interference_um: float = CURVES_INTERFERENCE_UM) -> DisplacementCurves:
     """Steady thermal displacement of shaft and cone and the fit change versus cutter load (Fig. 11)."""
     ops = _operating_points(params, loads_n, speed_rpm, interference_um, ambient_c)
     temps, _ = _steady(params, ops)

@@ -31,6 +31,7 @@ from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
 from tbm_rig_ros.nodes.runtime import ns_to_stamp, run_node, stamp_to_ns
+from tbm_rig_ros.plc import RigLimits
 from tbm_rig_ros.plc.sim_timing import (CLOCK_REPEAT_S, Lockstep, Pace, PaceOrigin, PlcWait, StartGate,
                                         answers_clock, end_reached, settle)
 
@@ -262,7 +263,8 @@ class BearingSimNode(Node):
         ambient = self.params["ambient_temperature_c"]
         if self.plc is None:
             return OperatingPoint(radial_load_n=0.0, speed_rpm=0.0,
-                                  interference_um=30.0, ambient_temperature_c=ambient)
+                                  interference_um=RigLimits().interference_installed_um,
+                                  ambient_temperature_c=ambient)
         return OperatingPoint(radial_load_n=self.plc.thrust_n, speed_rpm=self.plc.speed_rpm,
                               interference_um=self.plc.interference_um, ambient_temperature_c=ambient)
 

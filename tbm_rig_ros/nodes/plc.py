@@ -69,7 +69,7 @@ def _specs() -> list[ParamSpec]:
                   lambda v: L.check_speed("speed_setpoint_rpm", v)),
         ParamSpec("clamp_setpoint_mpa", 10.0, "rock clamp cylinder pressure set-point (MPa)",
                   0.0, L.clamp_pressure_max_mpa),
-        ParamSpec("interference_um", 30.0, "diametral interference of the installed bearing "
+        ParamSpec("interference_um", L.interference_installed_um, "diametral interference of the installed bearing "
                   "(µm); changeable only while unloaded", L.interference_min_um, L.interference_max_um),
         ParamSpec("thrust_ramp_n_per_s", 1000.0, "thrust ramp rate (N/s)", 1.0, 1e5),
         ParamSpec("speed_ramp_rpm_per_s", 10.0, "speed ramp rate (rpm/s)", 0.1, 1e3),

@@ -31,6 +31,9 @@ class RigLimits:
     probe_plausible_max_c: float = 300.0
     interference_min_um: float = -50.0
     interference_max_um: float = 60.0
+    # The fit installed when nothing says otherwise: chosen, the paper's optimum (Sec. 3.4: at
+    # 5000 N "when the bearing interference is 30 μm, the bearing vibration is small").
+    interference_installed_um: float = 30.0
 
     def check_load(self, field: str, load_n: float) -> float:
         """Return `load_n` as float if it is 0 or within the test-load range, else raise."""

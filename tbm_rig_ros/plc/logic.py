@@ -99,13 +99,14 @@ class PlcLogic:
     """Modes, set-points, ramps, interlocks and the program runner. Call `tick` with rig time."""
 
     def __init__(self, limits: RigLimits = RigLimits(), ramps: Ramps = Ramps(),
-                 interference_um: float = 30.0, probe: ProbeWatch = ProbeWatch()) -> None:
+                 interference_um: float | None = None, probe: ProbeWatch = ProbeWatch()) -> None:
         self.limits = limits
         self.ramps = ramps
         self.probe = probe
         self.probe_reading: ProbeReading | None = None
         self.probe_publishers = 1  # the node reports the probe topic's matched publishers
-        self.interference_um = limits.check_interference("interference_um", interference_um)
+        installed = limits.interference_installed_um if interference_um is None else interference_um
+        self.interference_um = limits.check_interference("interference_um", installed)
         self.mode = Mode.IDLE
         self.estop_latched = False
         self.setpoints = Targets(clamp_mpa=DEFAULT_CLAMP_MPA)
@@ -207,7 +208,7 @@ class PlcLogic:
         dt_s = 0.0 if self._last_ns is None else max(0, stamp_ns - self._last_ns) * 1e-9
         self._last_ns = stamp_ns
         self._first_ns = stamp_ns if self._first_ns is None else self._first_ns
-        self._check_interlocks(stamp_ns if probe_judged_ns is None else probe_judged_ns)
+        self._check_interlocks(max(stamp_ns, probe_judged_ns or 0))
         self._advance_program(stamp_ns)
         self._ramp(self._targets(), dt_s)
         self._set_up_interference()

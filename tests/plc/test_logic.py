@@ -106,3 +106,12 @@ def test_set_up_step_installs_the_fit_only_once_the_cutter_is_stopped_and_unload
     assert snap.speed_rpm > 0.0 and snap.interference_um == 25.0
     snap = run(logic, 28.0, start_s=26.1)
     assert snap.thrust_n == 0.0 and snap.speed_rpm == 0.0 and snap.interference_um == 35.0
+
+
+def test_the_installed_fit_comes_from_the_limits_unless_given():
+    from tbm_rig_ros.plc import RigLimits
+    assert PlcLogic().interference_um == 30.0   # the paper's optimum (Sec. 3.4), the rig's default
+    assert PlcLogic(limits=RigLimits(interference_installed_um=35.0)).interference_um == 35.0
+    assert PlcLogic(interference_um=-5.0).interference_um == -5.0
+    with pytest.raises(PlcInputError, match="interference_um=70"):
+        PlcLogic(limits=RigLimits(interference_installed_um=70.0))
