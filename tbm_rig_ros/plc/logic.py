@@ -208,7 +208,7 @@ class PlcLogic:
         dt_s = 0.0 if self._last_ns is None else max(0, stamp_ns - self._last_ns) * 1e-9
         self._last_ns = stamp_ns
         self._first_ns = stamp_ns if self._first_ns is None else self._first_ns
-        self._check_interlocks(max(stamp_ns, probe_judged_ns or 0))
+        self._check_interlocks(stamp_ns if probe_judged_ns is None else probe_judged_ns)
         self._advance_program(stamp_ns)
         self._ramp(self._targets(), dt_s)
         self._set_up_interference()

@@ -38,8 +38,10 @@ def test_benettin_damped_oscillator_is_minus_zeta_omega():
 
 
 def test_benettin_forced_damped_oscillator_is_not_chaotic():
+    # linear: the forcing leaves the variational equation, so the exponent is the free one,
+    # -zeta omega = -0.314 1/s (measured -0.307, 2.4 % off over the 200 s run; REL_TOL as above)
     lam = largest_lyapunov_benettin(_oscillator(5.0), [0.0, 0.0], 0.01, 20_000, 10)
-    assert lam < 0.01
+    assert lam == pytest.approx(-ZETA * OMEGA_RAD_S, rel=REL_TOL)
 
 
 @pytest.fixture(scope="module")

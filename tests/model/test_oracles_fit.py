@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from tbm_rig_ros.model import BEARING_32006X, BEARING_STEEL, ModelInputError
@@ -30,6 +32,31 @@ def test_hollow_shaft_pressure_and_growth(round_geometry, round_steel):
     fit = lame_fit(20e-6, round_geometry, round_steel, round_steel, shaft_bore_m=15e-3)
     assert fit.pressure_pa == pytest.approx(25.4545454545e6, rel=REL)
     assert fit.raceway_growth_m == pytest.approx(13.0909090909e-6, rel=REL)
+
+
+def test_two_materials_shigley_interference_pressure(round_geometry, round_steel):
+    """A steel shaft in a softer ring, so the shaft's and the ring's Poisson terms cannot trade
+    places unseen. Shigley, Mechanical Engineering Design, thick-cylinder shrink fit (radial
+    interference delta, interface radius R, ring outer radius r_o, solid shaft r_i = 0):
+        p = delta / (R/E_o ((r_o^2 + R^2)/(r_o^2 - R^2) + nu_o) + R/E_i (1 - nu_i))
+    Shaft: E_i = 210 GPa, nu_i = 0.3 (steel, handbook). Ring: E_o = 110 GPa, nu_o = 0.34 (a bronze,
+    handbook round values). R = 15 mm, r_o = 20 mm (d = 30, Di = 40 mm), 20 um diametral: delta = 10 um.
+    ring (400 + 225)/(400 - 225) + 0.34 = 3.911428..., / 110 GPa = 3.555844e-11 /Pa
+    shaft (1 - 0.3) / 210 GPa = 3.333333e-12 /Pa; sum * R = 5.833766e-13 m/Pa
+    p = 10e-6 / 5.833766e-13 = 17.14158 MPa (the Poisson signs swapped would give 18.74 MPa)
+    Raceway growth: the ring's outer surface under internal pressure (Roark, thick cylinder),
+    u(r_o) = 2 p R^2 r_o / (E_o (r_o^2 - R^2)) = 2 * 17.14158e6 * 225e-6 * 20e-3 / (110e9 * 175e-6)
+    = 8.01425 um radial, 16.0285 um diametral."""
+    shaft = replace(round_steel, youngs_modulus_pa=210e9, poisson_ratio=0.3)
+    ring = replace(round_steel, name="test bronze", youngs_modulus_pa=110e9, poisson_ratio=0.34)
+    big_r, r_o, delta, e_i, nu_i, e_o, nu_o = 15e-3, 20e-3, 10e-6, 210e9, 0.3, 110e9, 0.34
+    pressure = delta / (big_r / e_o * ((r_o**2 + big_r**2) / (r_o**2 - big_r**2) + nu_o) + big_r / e_i * (1 - nu_i))
+    growth = 2 * 2 * pressure * big_r**2 * r_o / (e_o * (r_o**2 - big_r**2))
+    assert pressure == pytest.approx(17.14158e6, rel=1e-6)                 # the hand-worked value above
+    assert growth == pytest.approx(16.0285e-6, rel=1e-5)
+    fit = lame_fit(20e-6, round_geometry, shaft, ring)
+    assert fit.pressure_pa == pytest.approx(pressure, rel=REL)
+    assert fit.raceway_growth_m == pytest.approx(growth, rel=REL)
 
 
 def test_clearance_fit_has_no_pressure(round_geometry, round_steel):

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from tbm_rig_ros.model import BearingSnapshot, Node, OperatingPoint, RigModel, RigParameters, predict_steady
+from tbm_rig_ros.model import rig as rig_module
 
 OP_5000 = OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=30.0)
 MSG = pathlib.Path(__file__).resolve().parents[2] / "msg_schemas" / "tbm_rig_msgs" / "msg" / "BearingState.msg"
-STEP_BUDGET_S = 1e-3
 
 
 def _msg_fields() -> list[str]:
@@ -100,16 +100,26 @@ def test_prediction_uses_another_seed_than_the_run():
     assert steady.vibration_seed != RigParameters().seed
 
 
-def test_step_is_fast():
+def test_a_step_at_a_steady_operating_point_solves_once_and_reuses_the_pair(monkeypatch):
+    """What a step costs, counted rather than timed (benchmarks/dynamics.py times it): one quasi-static
+    state per step (the next step's heat comes from this step's end state), and the pair's equilibrium
+    solved only for a clearance not met before (cached on CLEARANCE_QUANTUM_M)."""
+    calls = []
+    quasi_static = rig_module._quasi_static
+
+    def counted(*args):
+        calls.append(args)
+        return quasi_static(*args)
+    monkeypatch.setattr(rig_module, "_quasi_static", counted)
     model = RigModel()
     model.step(OP_5000, 0.05)
-    best = math.inf
-    for _ in range(3):
-        start = time.perf_counter()
-        for _ in range(200):
-            model.step(OP_5000, 0.05)
-        best = min(best, (time.perf_counter() - start) / 200)
-    assert best < STEP_BUDGET_S
+    calls.clear()
+    misses_before = rig_module._pair_loads_cached.cache_info().misses
+    snapshots = [model.step(OP_5000, 0.05).snapshot for _ in range(200)]
+    clearances = {round(s.clearance_um * 1e-6 / rig_module.CLEARANCE_QUANTUM_M) for s in snapshots}
+    assert len(calls) == 200
+    assert 1 < len(clearances) < 200                    # warming: the clearance moves, by a few nm
+    assert rig_module._pair_loads_cached.cache_info().misses - misses_before <= len(clearances)
 
 
 def test_prediction_is_fast():

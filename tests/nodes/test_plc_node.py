@@ -172,8 +172,11 @@ def test_in_sim_time_a_tick_with_an_overdue_reading_waits_for_the_probe_then_fau
         tick(0.0)
         wait_until(lambda: at(0.0) is not None, 20, "the state at 0 s", spin)
         assert at(0.0).mode == PlcState.MODE_RUNNING
-        held_at = tick(3.5)                                       # reading 3.5 s old: held
-        wait_until(lambda: time.monotonic() > held_at + 0.3, 5, "0.3 s of wall time", spin)
+        tick(3.5)                                                 # reading 3.5 s old: held
+        # the PLC says where it stands in a command's reply: /clock 3.5 s seen, tick 3.5 s not yet
+        # published (a start while RUNNING on manual set-points changes nothing)
+        wait_until(lambda: start_plc(node, spin).message.endswith("at /clock 3.500 s; acts from tick 3.500 s"),
+                   5, "the PLC holding its tick at 3.5 s", spin)
         assert at(3.5) is None
         read(3.4)                                                 # the lagging probe catches up
         wait_until(lambda: at(3.5) is not None, 1.0, "the held state at 3.5 s", spin)

@@ -9,8 +9,8 @@ import pytest
 from tbm_rig_ros.paper.published import (PAPER_FIG12_CLAIM, PAPER_FIG13_PEAK_MPS2, PAPER_FIG17_3X_WITH_MPS2,
                                          PAPER_FIG17_3X_WITHOUT_MPS2, PAPER_MAX_ERROR_PCT, PAPER_THERMAL)
 from tbm_rig_ros.paper.rows import PaperRow
-from tbm_rig_ros.paper.verdicts import (CLAIMS, NOT_COMPARABLE, NOT_REPRODUCED, OUTCOMES, REPRODUCED, Verdict,
-                                        judge_claims)
+from tbm_rig_ros.paper.verdicts import (CLAIMS, NOT_COMPARABLE, NOT_REPRODUCED, OUTCOMES, REPRODUCED, Case, Verdict,
+                                        combine, judge_claims)
 
 X_PEAK = "/rig/sensors/dh5980_x/accel peak (filtered)"
 X_3X = "/rig/sensors/dh5980_x/accel 3X, X = roller pass 3.779 Hz"
@@ -135,6 +135,25 @@ def test_fig12_motion_classes():
     without_30 = [r for r, s in zip(as_paper, PAPER_FIG12_CLAIM) if PAPER_FIG12_CLAIM[s] != "chaotic"]
     verdict = _verdict("fig12-motion-model", without_30)
     assert verdict.outcome == NOT_COMPARABLE and "30 rpm" in verdict.reason
+
+
+@pytest.mark.parametrize("failing_first", [True, False])
+def test_a_failing_case_outranks_a_missing_one(failing_first):
+    # The module's rule: any failing case → NOT_REPRODUCED, before "a case that cannot be judged
+    # (and no failure) → NOT_COMPARABLE". Cases in either order, so the order cannot decide.
+    failing = Case("30 µm: 3.0 (paper 2.46)", False, "+22 % from the paper's 2.46")
+    missing = Case("25 µm: no hold", None, "no hold at 25 µm")
+    verdict = combine([failing, missing] if failing_first else [missing, failing], "no rows")
+    assert verdict.outcome == NOT_REPRODUCED
+    assert verdict.reason == "1 of 1 fail: +22 % from the paper's 2.46"
+
+
+def test_fig12_one_speed_wrong_and_one_missing_is_not_reproduced():
+    # 10 rpm read chaotic (the paper: periodic) fails; 30 rpm has no hold (cannot be judged);
+    # the failure wins, as the class rule states ("unless another speed already fails").
+    rows = [_motion(s, "chaotic" if s == 10.0 else w) for s, w in PAPER_FIG12_CLAIM.items() if s != 30.0]
+    verdict = _verdict("fig12-motion-model", rows)
+    assert verdict.outcome == NOT_REPRODUCED and "10 rpm chaotic" in verdict.reason
 
 
 def test_fig12_exponent_sign_reads_chaos():

@@ -57,8 +57,17 @@ def test_default_step_resolves_the_contact_mode(fixed_result):
     assert STEPS_PER_PERIOD >= 20   # RK4 at >= 20 steps per contact period (the step-halving test checks the error)
 
 
+SEAT_X_RMS_MPS2 = 1.006
+DISC_Y_RMS_MPS2 = 0.3642
+"""RMS of fast_result (5000 N, 20 rpm, 25 um, seed 3), unfiltered, measured; seeds 3/4/5/11 give seat X
+1.01/1.53/0.66/1.13 m/s², so the band below is this seed's value, not the operating point's."""
+
+
 def test_accelerations_are_physical(fast_result):
-    assert 0.05 < rms(fast_result.seat_x_mps2) < 20.0
+    # the seeded signal is deterministic: within AGREEMENT_TOLERANCE (the FAST solver's stated
+    # agreement with the transient one) of the measured value
+    assert rms(fast_result.seat_x_mps2) == pytest.approx(SEAT_X_RMS_MPS2, rel=AGREEMENT_TOLERANCE)
+    assert rms(fast_result.disc_y_mps2) == pytest.approx(DISC_Y_RMS_MPS2, rel=AGREEMENT_TOLERANCE)
     assert np.all(np.isfinite(fast_result.disc_y_mps2))
 
 
