@@ -24,7 +24,7 @@ def register(sub) -> argparse.ArgumentParser:
 
 def run(args) -> int:
     if args.provenance:
-        from tbm_rig_ros.model.profile_provenance import profile_parameter_sources
+        from tbm_rig_ros.model.profiles import profile_parameter_sources
         from tbm_rig_ros.paper.model_table import provenance_text
         print(provenance_text(profile_parameter_sources(args.profile), args.profile))
         return 0

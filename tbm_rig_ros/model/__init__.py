@@ -25,8 +25,9 @@ module              responsibility
 ``stiffness``       stiffness curves versus load and interference (the paper's Figs 5-7)
 ``thermal_curves``  steady and transient temperatures, thermal displacements (Figs 9-11)
 ``thermal_displacement``  thermal growth of shaft and cone and the fit change
-``calibration_*``   the paper profile's named factors (fitted by ``tbm_rig_ros.paper.calibration``)
-``profiles``        ``Profile`` (physical / paper) and ``profile_parameters``
+``paper_profile``   the paper profile's fitted constants and their provenance (fitted by ``paper.profile_fit``)
+``profiles``        ``Profile`` (physical / paper), ``profile_parameters`` and their provenance
+``fingerprint``     what made a bag: the package version, the simulator's model hash
 ``fits``            ISO 286 limits and fits, ISO 492 bearing tolerances, required interference
 ==================  ============================================================================
 """

@@ -22,8 +22,8 @@ Conventions
   cone and cup normal stiffness k = dQ/d delta of the most loaded roller, the quantities of the
   paper's Figs 5/6, where the paper profile reproduces the paper's level). The force law, the load
   distribution, the bearing's radial stiffness dF/dx and the preload stay textbook Palmgren
-  (Q = K delta^(10/9)) in every profile: f = 1 is textbook; the paper profile's f is fitted in
-  ``calibration_stiffness``. (Before issue 12, f scaled K -> f^(10/9) K and so inflated the
+  (Q = K delta^(10/9)) in every profile: f = 1 is textbook; the paper profile's f is stored in
+  ``paper_profile``. (Before issue 12, f scaled K -> f^(10/9) K and so inflated the
   preload about x4 in the paper profile.)
 """
 
@@ -76,8 +76,8 @@ class ContactParameters:
     stiffness_factor: float = param(
         1.0, Kind.TEXTBOOK,
         "1 = textbook Palmgren (Harris, Rolling Bearing Analysis, line contact Q = 8.06e4 l^(8/9) "
-        "delta^(10/9), N and mm); the paper profile replaces it by STIFFNESS_FACTOR_PAPER, "
-        "chosen-to-match: fitted on Fig. 5 (inner contact at 2000 N) by paper/calibration.py")
+        "delta^(10/9), N and mm); the paper profile replaces it by STIFFNESS_FACTOR_PAPER "
+        "(model/paper_profile.py)")
 
     def __post_init__(self) -> None:
         require_in_range("stiffness_factor", self.stiffness_factor, 1e-3, 1e3)

@@ -33,7 +33,7 @@ Rock rolling work: P = RC Fn v, v = omega R_mount, with RC = Froll / Fn from the
 enters the cutter at the disc ring, i.e. the hub node (the rest goes into the rock and the chips).
 
 ``HeatParameters.heat_scale`` and ``load_independent_torque_n_m`` are 1 and 0 (physical); the
-paper profile (``calibration_thermal``) sets them.
+paper profile (``paper_profile``) sets them.
 """
 
 from __future__ import annotations
@@ -83,9 +83,9 @@ class HeatParameters:
         "it made the physical roller rise equal the paper's +15.87 K (Fig. 10, heat scale 0.9993); kept")
     seal_drag_torque_n_m: float = param(1.0, Kind.ASSUMED, "floating seal drag of the cutter (whole cutter)")
     heat_scale: float = param(1.0, Kind.ASSUMED, "1 = the physical sources unscaled; the paper profile fits it "
-                                                 "on Fig. 10 (calibration_thermal)")
+                                                 "on Fig. 10 (model/paper_profile.py)")
     load_independent_torque_n_m: float = param(
-        0.0, Kind.ASSUMED, "0 = none; the paper profile fits it on Fig. 10 (calibration_thermal)")
+        0.0, Kind.ASSUMED, "0 = none; the paper profile fits it on Fig. 10 (model/paper_profile.py)")
 
     def __post_init__(self) -> None:
         require_in_range("lubricant_viscosity_mm2_per_s", self.lubricant_viscosity_mm2_per_s, 1.0, 1e4)

@@ -1,29 +1,28 @@
-"""Model profiles: standard physics, and the `paper` profile with its fitted calibration factors.
+"""Model profiles: standard physics, and the `paper` profile with its fitted constants.
 
 | profile    | what it is                                                                      |
 |------------|---------------------------------------------------------------------------------|
 | `physical` | textbook values (Palmgren, Lamé, SKF friction, CSM rock, estimated heat paths);  |
 |            | a few were chosen by looking at the paper (conductances: Fig. 9; rock heat      |
 |            | fraction: Fig. 10), each labelled so (``tbm-rig model --provenance``)           |
-| `paper`    | physical + `STIFFNESS_FACTOR_PAPER` (fitted on Fig. 5, inner contact at 2000 N), |
-|            | `HEAT_SCALE_PAPER` and `LOAD_INDEPENDENT_TORQUE_PAPER_N_M` (fitted on the roller |
-|            | at 2000 N and 8000 N), `SHAFT_LEVER_PAPER_M` and `CONE_LEVER_PAPER_M` (fitted on  |
-|            | the shaft and cone displacement increases of Fig. 11; the four are fitted        |
-|            | together on the profile's stiffness), the 22 °C reference temperature, and       |
-|            | `BEARING_PATH_FACTOR_PAPER` (fitted on Fig. 17b's experiment 3X, 0.484 m/s²)   |
+| `paper`    | physical + the constants of ``paper_profile``, each with what it was fitted on  |
 
-`scripts/fit_paper_profile.py` refits every factor and prints it beside the stored constant.
+Each profile's parameters carry their provenance: the declared one, except where a profile sets a
+field to another value (``profile_sources_overrides``).
 """
 
 from __future__ import annotations
 
 import enum
+from types import MappingProxyType
+from typing import Mapping
 
-from .calibration_stiffness import paper_parameters_stiffness
-from .calibration_structure import paper_parameters_structure
-from .calibration_thermal import paper_parameters_thermal
 from .errors import ModelInputError
+from .paper_profile import PAPER_PROFILE_SOURCES, paper_parameters
 from .parameters import RigParameters
+from .provenance import ParameterSource, Provenance, parameter_sources
+
+__all__ = ["Profile", "profile_parameter_sources", "profile_parameters", "profile_sources_overrides"]
 
 
 class Profile(enum.Enum):
@@ -41,8 +40,16 @@ class Profile(enum.Enum):
 
 
 def profile_parameters(profile: Profile | str, base: RigParameters | None = None) -> RigParameters:
-    """`base` (default: the physical rig) with the profile's calibration applied."""
+    """`base` (default: the physical rig) with the profile's constants applied."""
     base = RigParameters() if base is None else base
-    if Profile.parse(profile) is Profile.PHYSICAL:
-        return base
-    return paper_parameters_structure(paper_parameters_thermal(paper_parameters_stiffness(base)))
+    return base if Profile.parse(profile) is Profile.PHYSICAL else paper_parameters(base)
+
+
+def profile_sources_overrides(profile: Profile | str) -> Mapping[str, Provenance]:
+    """The provenance overrides of ``profile`` (none for the physical profile)."""
+    return PAPER_PROFILE_SOURCES if Profile.parse(profile) is Profile.PAPER else MappingProxyType({})
+
+
+def profile_parameter_sources(profile: Profile | str, base: RigParameters | None = None) -> list[ParameterSource]:
+    """Every parameter of ``profile`` (applied to ``base``) with its value and provenance."""
+    return parameter_sources(profile_parameters(profile, base), profile_sources_overrides(profile))

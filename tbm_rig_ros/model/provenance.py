@@ -9,7 +9,7 @@ A parameter field is declared with :func:`param` (or :func:`param_factory`), whi
 :func:`label` marks a descriptive text field (a name, a citation) that is not a parameter.
 :func:`parameter_sources` walks a parameter object (``RigParameters`` and every dataclass inside it)
 and lists each leaf field with its value and provenance; a profile that sets a field to another
-value passes ``overrides`` (path -> Provenance; the paper profile's are in ``profile_provenance``).
+value passes ``overrides`` (path -> Provenance; the paper profile's are in ``paper_profile``).
 ``tbm-rig model --provenance`` prints that list, and a test checks that no leaf field lacks one.
 
 Kinds (what a reader may conclude from a result that uses the parameter):

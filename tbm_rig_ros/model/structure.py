@@ -18,7 +18,7 @@ sensors (unitless, the shape normalised to the modal mass): they carry the X/Y c
 (raceway waviness, roller scatter, varying compliance) load the structure: factor x k_c x error,
 k_c the rock contact in series with the pair (``model.periodic``, ``dynamics.drive``). The
 physical profile's factor is 1; the paper profile fits it on Fig. 17b
-(``paper.calibration_structure``).
+(``model.paper_profile``, fitted by ``paper.profile_fit``).
 
 The file (``model/data/rig_structure.yaml`` is the default)::
 

@@ -7,7 +7,7 @@ at the ambient). Displacements are ``thermal_displacement`` of the steady shaft 
 ``params.fit.reference_temperature_c``.
 
 ``ambient_c=None`` means the reference temperature of the fit (20 deg C physical; the paper
-profile's is the finite-element default, see ``calibration_thermal``): the rig runs where it was
+profile's is the finite-element default, see ``paper_profile``): the rig runs where it was
 assembled. The bearing friction follows the roller loads (``heat``), so the heat and the
 temperatures depend on the interference (a fit that preloads the bearing loads every roller): the
 steady state is the fixed point of ``rig.steady_temperatures_c``. Time curves hold the heat at

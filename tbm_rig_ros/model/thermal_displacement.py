@@ -11,7 +11,7 @@ u_shaft - u_cone (> 0 tightens), the paper's own relation (its 12.88 - 8.73 = 8.
   ``fit.thermal_fit_change_m``. Heat reaches the shaft only through the cone, so in the network
   dT_shaft < dT_cone: the fit LOOSENS slightly with load (about -0.06 um at 2000 N, -0.24 um at 8000 N)
   and no single factor on these growths can give the paper's tightening.
-* **Paper profile** (levers set by ``calibration_thermal``): the paper's shaft and cone values rise
+* **Paper profile** (levers set by ``paper_profile``): the paper's shaft and cone values rise
   by 12.88 and 8.73 um from 2000 to 8000 N, 3.3x and 2.1x the diametral growth of a 30 mm fit. They
   behave like finite-element TOTAL displacements, which grow with the distance from the model's
   fixed point, not with the fit radius: each part gets its own effective length (lever), the shaft's
@@ -50,10 +50,10 @@ class ThermalDisplacementParameters:
 
     shaft_lever_m: float | None = param(
         None, Kind.TEXTBOOK, "None = the bore diameter: free thermal growth at the fit (Lame / alpha dT d); the "
-        "paper profile's lever is fitted on Fig. 11 by paper/calibration.py")
+        "paper profile's lever is fitted on Fig. 11 (model/paper_profile.py)")
     cone_lever_m: float | None = param(
         None, Kind.TEXTBOOK, "None = the bore diameter: free thermal growth of the cone bore; the paper profile's "
-        "lever is fitted on Fig. 11 by paper/calibration.py")
+        "lever is fitted on Fig. 11 (model/paper_profile.py)")
 
     def __post_init__(self) -> None:
         for name in ("shaft_lever_m", "cone_lever_m"):

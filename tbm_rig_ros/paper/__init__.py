@@ -6,8 +6,8 @@ Submodules import each other directly, never this `__init__`.
 | module             | responsibility                                                           |
 |--------------------|--------------------------------------------------------------------------|
 | `published`        | every number the paper prints, each with its figure or section           |
-| `calibration`      | the fits of the model's `paper` profile on those numbers; the Fig. 7 curve |
-| `calibration_structure` | the paper profile's bearing-path factor, fitted on Fig. 17b's 3X      |
+| `profile_fit`      | the fits of the model's `paper` profile (`model.paper_profile`) on those numbers |
+| `fig7_curve`       | the paper's Fig. 7 as an empirical curve (not physics), for comparison   |
 | `errors`           | `PaperError` (an `AnalysisError`)                                        |
 | `rows`             | `PaperRow`: measured, model, paper, errors the paper's way and the usual way |
 | `temperature`, `vibration`, `speed_sweep` | Figs 9/10/15/16, 13/17, 12 from bags              |

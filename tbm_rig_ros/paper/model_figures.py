@@ -2,7 +2,7 @@
 
 Every row has the standard-physics value, the paper profile's value, the paper's published number
 and the difference, and the role of each model value: ``fitted`` (a paper-profile constant was
-fitted on this very value by paper/calibration.py), ``chosen-to-match`` (an input was picked or
+fitted on this very value by paper/profile_fit.py), ``chosen-to-match`` (an input was picked or
 fitted by looking at this result: a parameter whose provenance is chosen-to-match names its figure
 or section) or ``predicted`` (no input was chosen by looking at it). ``role`` is the paper-profile
 value's, ``physical_role`` the physical value's. Where standard physics cannot give the paper's
@@ -27,7 +27,7 @@ from tbm_rig_ros.model import (
     predict_steady,
     profile_parameters,
 )
-from tbm_rig_ros.model.profile_provenance import profile_parameter_sources
+from tbm_rig_ros.model.profiles import profile_parameter_sources
 from tbm_rig_ros.model.provenance import Kind
 from tbm_rig_ros.model.press_fit import HOOP_STRESS_GUIDELINE_PA, effective_interference_m
 from tbm_rig_ros.model.fits.iso286 import fit as iso_fit
@@ -48,8 +48,9 @@ from tbm_rig_ros.model.thermal_curves import (
     temperatures_vs_load,
     thermal_displacement_vs_load,
 )
-from tbm_rig_ros.paper.calibration import CALIBRATION_KEY, paper_fig7_empirical_fit
+from tbm_rig_ros.paper.fig7_curve import paper_fig7_empirical_fit
 from tbm_rig_ros.paper.plots import Curve, Figure
+from tbm_rig_ros.paper.profile_fit import CALIBRATION_KEY
 from tbm_rig_ros.paper.published import (
     PAPER_FIG5_6,
     PAPER_FIG5_6_PERCENTAGES,

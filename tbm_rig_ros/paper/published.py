@@ -2,11 +2,11 @@
 figure or section.
 
 Source: "Influence of Interference Fit on Dynamic Characteristics of TBM Cutter Bearing" (the
-project's seed text). These are comparison values, and the targets `paper.calibration` fits the
+project's seed text). These are comparison values, and the targets `paper.profile_fit` fits the
 model's `paper` profile on; they are never model output. Layering: `paper/` imports this module,
 `model/` and `analysis/` never do. The paper's numbers the model takes as its own inputs stay model
 parameters: Table 1's geometry (`model.catalogue.BEARING_32006X`), the DH5980's 10–2000 Hz band
-(`sensors`), the fitted factors of the paper profile (`model.calibration_*`).
+(`sensors`), the fitted constants of the paper profile (`model.paper_profile`).
 """
 
 from __future__ import annotations

@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 import pytest
 
 from tbm_rig_ros.model import RigParameters, profile_parameters
-from tbm_rig_ros.model.profile_provenance import PAPER_PROFILE_SOURCES, profile_parameter_sources
+from tbm_rig_ros.model.paper_profile import PAPER_PROFILE_SOURCES
+from tbm_rig_ros.model.profiles import profile_parameter_sources
 from tbm_rig_ros.model.provenance import (
     Kind,
     Provenance,
@@ -103,7 +104,7 @@ def test_chosen_to_match_sources_name_the_figure_or_section(profile: str) -> Non
 
 
 def test_the_figure_pattern_needs_a_number() -> None:
-    assert FIGURE_OR_SECTION.search("fitted on Fig. 5 by paper/calibration.py")
+    assert FIGURE_OR_SECTION.search("fitted on Fig. 5 by paper/profile_fit.py")
     assert FIGURE_OR_SECTION.search("Table 1: d = 30 mm") and FIGURE_OR_SECTION.search("Sec. 4")
     assert not FIGURE_OR_SECTION.search("chosen to match the paper") and not FIGURE_OR_SECTION.search("Figure")
 

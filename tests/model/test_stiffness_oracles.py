@@ -15,7 +15,7 @@ from tbm_rig_ros.model.press_fit import effective_interference_m, lame_fit
 from tbm_rig_ros.model.stiffness import (FIG5_LOADS_N, StiffnessQuantity, cold_clearance_m,
                                          load_law_exponent, paper_percentage_change, stiffness_vs_interference,
                                          stiffness_vs_load, true_percentage_change)
-from tbm_rig_ros.paper.calibration import paper_fig7_empirical_fit
+from tbm_rig_ros.paper.fig7_curve import paper_fig7_empirical_fit
 
 STRIBECK_LINE_CONTACT = 4.08          # Q_max = 4.08 F / (Z cos alpha), zero clearance, Z -> infinity
 STRIBECK_TOLERANCE = 0.005            # discrete Z = 20 (roller on the load line) vs the continuous 4.08
@@ -81,7 +81,7 @@ def test_factor_multiplies_only_the_reported_contact_stiffness(clearance_m):
 
 
 def test_zero_clearance_stiffness_is_proportional_to_the_factor(physical):
-    # the premise of the closed-form fit in calibration_stiffness: the load share does not depend on K
+    # the premise of the closed-form fit in paper.profile_fit: the load share does not depend on K
     scaled = RigParameters(contact=ContactParameters(stiffness_factor=2.5))
     ratio = stiffness_vs_load(scaled).inner_n_per_m / stiffness_vs_load(physical).inner_n_per_m
     np.testing.assert_allclose(ratio, 2.5, rtol=1e-9)

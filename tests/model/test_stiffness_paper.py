@@ -13,12 +13,13 @@ import numpy as np
 import pytest
 
 from tbm_rig_ros.model import RigParameters
-from tbm_rig_ros.model.calibration_stiffness import STIFFNESS_FACTOR_PAPER, paper_parameters_stiffness
+from tbm_rig_ros.model.paper_profile import STIFFNESS_FACTOR_PAPER, paper_parameters_stiffness
 from tbm_rig_ros.model.press_fit import FitParameters
 from tbm_rig_ros.model.stiffness import (StiffnessQuantity, paper_percentage_change, stiffness_vs_interference,
                                          stiffness_vs_load, true_percentage_change)
-from tbm_rig_ros.paper.calibration import (CALIBRATION_KEY, PAPER_FIG7_COEFFICIENT_N_PER_M, fit_paper_fig7_coefficient,
-                                           fit_stiffness_factor, paper_fig7_empirical_fit)
+from tbm_rig_ros.paper.fig7_curve import (PAPER_FIG7_COEFFICIENT_N_PER_M, fit_paper_fig7_coefficient,
+                                          paper_fig7_empirical_fit)
+from tbm_rig_ros.paper.profile_fit import CALIBRATION_KEY, fit_stiffness_factor
 from tbm_rig_ros.paper.published import PAPER_FIG5_6, PAPER_FIG5_6_PERCENTAGES
 from tbm_rig_ros.paper.published import PAPER_FIG7_N_PER_M as PAPER_FIG7
 

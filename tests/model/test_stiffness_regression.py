@@ -10,7 +10,7 @@ import pytest
 
 from tbm_rig_ros.model import OperatingPoint, RigParameters
 from tbm_rig_ros.model.rig import RigModel
-from tbm_rig_ros.model.calibration_stiffness import STIFFNESS_FACTOR_PAPER, paper_parameters_stiffness
+from tbm_rig_ros.model.paper_profile import STIFFNESS_FACTOR_PAPER, paper_parameters_stiffness
 from tbm_rig_ros.model.stiffness import StiffnessQuantity, stiffness_vs_interference, stiffness_vs_load
 
 REL = 1e-6

@@ -15,20 +15,22 @@ import numpy as np
 import pytest
 
 from tbm_rig_ros.model import Node, OperatingPoint, RigModel, RigParameters, predict_steady, profile_parameters
-from tbm_rig_ros.model.calibration_thermal import (CONE_LEVER_PAPER_M, HEAT_SCALE_PAPER,
-                                                   LOAD_INDEPENDENT_TORQUE_PAPER_N_M, REFERENCE_TEMPERATURE_PAPER_C,
-                                                   SHAFT_LEVER_PAPER_M, THERMAL_FACTORS_PAPER, ThermalFactors,
-                                                   paper_parameters_thermal)
+from tbm_rig_ros.model.paper_profile import (CONE_LEVER_PAPER_M, HEAT_SCALE_PAPER,
+                                             LOAD_INDEPENDENT_TORQUE_PAPER_N_M, REFERENCE_TEMPERATURE_PAPER_C,
+                                             SHAFT_LEVER_PAPER_M, THERMAL_FACTORS_PAPER, ThermalFactors,
+                                             paper_parameters_thermal)
 from tbm_rig_ros.model.thermal_curves import (FIG10_LOADS_N, temperature_rise_vs_time, temperatures_vs_load,
                                               thermal_displacement_vs_load)
 from tbm_rig_ros.model.thermal_displacement import ThermalDisplacementParameters
-from tbm_rig_ros.paper.calibration import fit_thermal_factors, thermal_fit_base
-from tbm_rig_ros.paper.published import PAPER_THERMAL
+from tbm_rig_ros.paper.profile_fit import fit_thermal_factors, thermal_fit_base
+from tbm_rig_ros.paper.published import PAPER_MAX_ERROR_PCT, PAPER_THERMAL
 
 ROLLER_TOLERANCE_C = 1.0            # issue acceptance: roller 39.16 / 55.03 C within 1 C
 FIT_CHANGE_TOLERANCE_UM = 0.3       # issue acceptance: fit change 4.45 / 8.61 um within 0.3 um
 INCREASE_TOLERANCE_UM = 0.05        # shaft / cone increases are fitted: they must stay hit
-FIT_EFFECT_TOLERANCE_K = 0.5        # the review's estimate of the fit's effect, 0.6-1.6 K, around the paper's 0.83 K
+FIT_EFFECT_K = {"physical": 0.643, "paper": 1.179}   # the fit's effect on max |cup - probe|, measured
+FIT_EFFECT_REL = 0.02               # the steady solves are deterministic: 2 % lets solver tolerances move,
+#                                     while 0.02 K more or less on one max |cup - probe| (3 % of 0.64 K) fails
 FACTOR_REL = 1e-9                   # stored constants == fit functions
 PAPER = PAPER_THERMAL
 LOW, HIGH = PAPER.low_load_n, PAPER.high_load_n
@@ -221,13 +223,25 @@ def test_the_fit_heats_the_bearing(paper_temperatures, profile):
         assert np.all(with_fit.of(node) > without.of(node)), node
 
 
-@pytest.mark.parametrize("profile", ["physical", "paper"])
-def test_the_fit_brings_the_bearing_closer_to_the_probe_by_the_papers_margin(paper_temperatures, profile):
-    # the paper's 2.77 - 1.94 = 0.83 K: max |bearing - probe| without the fit minus with it, the probe
-    # being the rig as built (with the fit): model 0.64 K (physical), 1.18 K (paper profile)
+def _fit_effect_k(paper_temperatures, profile: str) -> float:
+    """Max |bearing (cup) - probe| without the fit less with it, the probe being the rig as built
+    (with the fit): the paper's 2.77 - 1.94 = 0.83 K (Sec. 4 / Fig. 16)."""
     params = paper_parameters_thermal(thermal_fit_base()) if profile == "paper" else RigParameters()
     with_fit = _curves(paper_temperatures, profile)
     without = temperatures_vs_load(params, FIG10_LOADS_N, PAPER.speed_rpm, 0.0)
-    effect = np.max(np.abs(without.cup_c - with_fit.probe_c)) - np.max(np.abs(with_fit.cup_c - with_fit.probe_c))
+    return float(np.max(np.abs(without.cup_c - with_fit.probe_c)) - np.max(np.abs(with_fit.cup_c - with_fit.probe_c)))
+
+
+@pytest.mark.parametrize("profile", ["physical", "paper"])
+def test_the_fit_brings_the_bearing_closer_to_the_probe(paper_temperatures, profile):
+    # predicted, as the paper says (the effect > 0); its size is what the model gives today
+    assert _fit_effect_k(paper_temperatures, profile) == pytest.approx(FIT_EFFECT_K[profile], rel=FIT_EFFECT_REL)
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "the fit's effect on max |cup - probe| is 0.64 K (physical) / 1.18 K (paper profile), 23 % below / 42 % "
+    "above the paper's 0.83 K: outside the paper's own 7.08 % max error"))
+@pytest.mark.parametrize("profile", ["physical", "paper"])
+def test_the_fit_brings_the_bearing_closer_to_the_probe_by_the_papers_margin(paper_temperatures, profile):
     paper = PAPER.max_probe_difference_without_fit_c - PAPER.max_probe_difference_c
-    assert effect == pytest.approx(paper, abs=FIT_EFFECT_TOLERANCE_K)
+    assert _fit_effect_k(paper_temperatures, profile) == pytest.approx(paper, rel=PAPER_MAX_ERROR_PCT / 100)

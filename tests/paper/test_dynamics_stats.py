@@ -10,9 +10,9 @@ import pytest
 
 from tbm_rig_ros.analysis.hold_signals import OrderBase
 from tbm_rig_ros.model import RigParameters
-from tbm_rig_ros.model.calibration_structure import BEARING_PATH_FACTOR_PAPER
+from tbm_rig_ros.model.paper_profile import BEARING_PATH_FACTOR_PAPER
 from tbm_rig_ros.model.profiles import profile_parameters
-from tbm_rig_ros.paper.calibration_structure import fit_bearing_path_factor
+from tbm_rig_ros.paper.profile_fit import fit_bearing_path_factor
 from tbm_rig_ros.paper.dynamics_stats import Spread, point_statistics, realisation_metrics
 from tbm_rig_ros.paper.errors import PaperError
 

@@ -1,40 +1,48 @@
-"""Fitting the model's `paper` profile on the paper's published numbers, and the paper's Fig. 7 curve.
+"""Fitting the model's `paper` profile on the paper's published numbers.
 
-The model keeps the fitted constants and applies them (`model.calibration_stiffness`,
-`model.calibration_thermal`); this module refits them from `published`, so a test (and
-`scripts/fit_paper_profile.py`) can check every stored constant equals its fit.
+The model keeps the fitted constants and applies them (``model.paper_profile``, which also says what
+each is fitted on); this module refits them from ``published``, so tests and
+``scripts/fit_paper_profile.py`` (through ``refit_paper_profile``) check every stored constant equals
+its fit. Each fit reads only its own paper values:
 
-* ``STIFFNESS_FACTOR_PAPER`` is fitted on ONE value, ``CALIBRATION_KEY`` (Fig. 5, inner contact at
-  2000 N); the profile then predicts the other seven values of ``PAPER_FIG5_6``.
-* ``HEAT_SCALE_PAPER`` and ``LOAD_INDEPENDENT_TORQUE_PAPER_N_M`` are fitted jointly on the two roller
-  temperatures (Fig. 10: at 2000 N and at 8000 N; two values, two numbers).
-* ``SHAFT_LEVER_PAPER_M`` and ``CONE_LEVER_PAPER_M`` are each fitted on one displacement increase
-  (Fig. 11: the shaft's and the cone's from 2000 to 8000 N).
-* PREDICTED, not fitted: the fit change at both loads (Fig. 11), the time to steady state
-  (Fig. 9), every other node and load (Fig. 10), the probe below the bearing (Sec. 4).
-
-Fig. 7 is not reproduced by physics (a clearance / load-zone model gives far less than the
-paper's x4.7): ``paper_fig7_empirical_fit`` is a labelled curve fit of the paper's two end values,
-for comparison only; the model never uses it.
+* the stiffness factor: ``CALIBRATION_KEY`` of ``PAPER_FIG5_6``, closed form (``fit_stiffness_factor``);
+* the four thermal factors: the two roller temperatures and the two displacement increases of
+  ``PAPER_THERMAL``, alternated until consistent (``fit_thermal_factors``);
+* the bearing-path factor: ``PAPER_FIG17_3X_EXPERIMENT_MPS2``. The structure is linear and the blocked
+  force of the path's errors is proportional to the factor f, so each realisation's seat signal is
+  s(f) = s_0 + f s_b. Two simulations per seed (f = 1 and f = 2) give s_0 and s_b; then f solves
+  mean over the seeds of 3X(s_0 + f s_b) = the target (brentq), where 3X is the amplitude at three
+  times the roller pass in the DH5980 band after the settling time, as ``paper.dynamics_stats``
+  reports it. The base is the paper profile without the factor (its stiffness and thermal constants
+  do not enter the dynamics' force law).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
 
 import numpy as np
+from scipy.optimize import brentq
 
+import tbm_rig_ros.analysis.spectra as spectra
+from tbm_rig_ros.analysis.hold_signals import OrderBase
+from tbm_rig_ros.analysis.replay import dh5980_band
 from tbm_rig_ros.model import Node, RigParameters
-from tbm_rig_ros.model.calibration_thermal import (REFERENCE_TEMPERATURE_PAPER_C, ThermalFactors,
-                                                   thermal_profile_parameters)
-from tbm_rig_ros.model.contact import LOAD_EXPONENT
-from tbm_rig_ros.model.calibration_stiffness import paper_parameters_stiffness
-from tbm_rig_ros.model.errors import ModelInputError, require_in_range
+from tbm_rig_ros.model.dynamics import DynamicsConfig, Solver, simulate
+from tbm_rig_ros.model.errors import ModelInputError
+from tbm_rig_ros.model.paper_profile import (REFERENCE_TEMPERATURE_PAPER_C, ThermalFactors,
+                                             paper_parameters_stiffness, paper_parameters_thermal,
+                                             thermal_profile_parameters)
 from tbm_rig_ros.model.stiffness import StiffnessQuantity, stiffness_vs_load
 from tbm_rig_ros.model.thermal_curves import temperatures_vs_load
-from tbm_rig_ros.paper.published import PAPER_FIG5_6, PAPER_FIG7_N_PER_M, PAPER_THERMAL, PaperThermal, PaperValue
+from tbm_rig_ros.paper.dynamics_stats import DURATION_S, SEEDS, SETTLE_S, parallel_map
+from tbm_rig_ros.paper.errors import PaperError
+from tbm_rig_ros.paper.published import (PAPER_FIG5_6, PAPER_FIG17_3X_EXPERIMENT_MPS2, PAPER_OPTIMUM_INTERFERENCE_UM,
+                                         PAPER_THERMAL, PAPER_VIBRATION_LOAD_N, PAPER_VIBRATION_SPEED_RPM,
+                                         PaperThermal, PaperValue)
+
+# -- the stiffness factor -----------------------------------------------------------------------------
 
 CALIBRATION_KEY = (StiffnessQuantity.INNER, 2000.0)
 """The ONE paper value the stiffness factor is fitted on."""
@@ -42,7 +50,7 @@ CALIBRATION_KEY = (StiffnessQuantity.INNER, 2000.0)
 
 def fit_stiffness_factor(paper: Mapping[tuple[StiffnessQuantity, float], PaperValue] = PAPER_FIG5_6,
                          base: RigParameters | None = None) -> float:
-    """Factor that makes the model's inner contact at 2000 N equal the paper's 1.372e9 N/m.
+    """Factor that makes the model's ``CALIBRATION_KEY`` stiffness equal the paper's.
 
     Closed form with the model: at zero clearance the load share does not depend on K, so the
     contact stiffness is exactly proportional to the factor; f = k_paper / k_model(f = 1). Reads
@@ -55,6 +63,8 @@ def fit_stiffness_factor(paper: Mapping[tuple[StiffnessQuantity, float], PaperVa
     return target.value_n_per_m / model
 
 
+# -- the thermal factors ------------------------------------------------------------------------------
+
 THERMAL_FIT_TOLERANCE_K = 1e-3
 """The heat fit stops when both roller temperatures are hit this closely (K). Not zero: the model's
 roller loads sit on a 1 nm clearance grid (rig.CLEARANCE_QUANTUM_M), and with the preload the
@@ -66,8 +76,8 @@ THERMAL_FIT_MAX_ROUNDS = 50
 
 def thermal_fit_base(base: RigParameters | None = None) -> RigParameters:
     """The rig the thermal factors are fitted on: ``base`` (default: the physical rig) with the paper
-    profile's stiffness calibration, as ``profile_parameters("paper")`` applies it. The friction heat
-    follows the roller loads, so the contact calibration matters to the heat fit."""
+    profile's stiffness, as ``profile_parameters("paper")`` applies it. The friction heat follows the
+    roller loads, so the contact calibration matters to the heat fit."""
     return paper_parameters_stiffness(RigParameters() if base is None else base)
 
 
@@ -146,28 +156,66 @@ def fit_thermal_factors(paper: PaperThermal = PAPER_THERMAL, base: RigParameters
     raise ModelInputError(f"thermal factors did not settle in {THERMAL_FIT_MAX_ROUNDS} rounds: levers {levers}")
 
 
-PAPER_FIG7_EXPONENT = LOAD_EXPONENT
-"""10/9: the exponent of Palmgren's FORCE law, which the paper's Fig. 7 follows in interference."""
+# -- the bearing-path factor --------------------------------------------------------------------------
 
-PAPER_FIG7_COEFFICIENT_N_PER_M = 72327998.4652084
-"""C in k = C I_um^(10/9); equals ``fit_paper_fig7_coefficient()`` (tested)."""
-
-
-def fit_paper_fig7_coefficient(paper: Mapping[float, float] = PAPER_FIG7_N_PER_M) -> float:
-    """Least squares in log space of k = C I^(10/9) on the paper's end values: C = geometric mean of k / I^(10/9)."""
-    logs = [math.log(k) - PAPER_FIG7_EXPONENT * math.log(i) for i, k in paper.items()]
-    return math.exp(sum(logs) / len(logs))
+FIT_ORDER, FIT_BASE = 3, OrderBase.ROLLER_PASS
+FACTOR_BRACKET = (1e-3, 1e5)
 
 
-def paper_fig7_empirical_fit(interference_um: float | np.ndarray) -> float | np.ndarray:
-    """EMPIRICAL fit of the paper's Fig. 7, k = C I_um^(10/9) (N/m). NOT PHYSICS.
+def structure_fit_base() -> RigParameters:
+    """The rig the bearing-path factor is fitted on: the paper profile without that factor."""
+    return paper_parameters_thermal(paper_parameters_stiffness(RigParameters()))
 
-    It reproduces the paper's 4.32e8 -> 2.02e9 N/m over 5 -> 20 um; no clearance or contact model
-    gives this x4.7 (see ``model.stiffness.stiffness_vs_interference`` for the physical curve). For
-    comparison tables only.
-    """
-    values = np.asarray(interference_um, dtype=float)
-    for value in np.atleast_1d(values):
-        require_in_range("interference_um", value, 0.0, 60.0)
-    result = PAPER_FIG7_COEFFICIENT_N_PER_M * values ** PAPER_FIG7_EXPONENT
-    return float(result) if result.ndim == 0 else result
+
+def _with_factor(rig: RigParameters, factor: float) -> RigParameters:
+    return dataclasses.replace(rig, structure=dataclasses.replace(rig.structure, bearing_path_factor=factor))
+
+
+def _seat_parts(rig: RigParameters, seed: int, duration_s: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """(s_0, s_b, fs) of the seat signal in the DH5980 band, settled."""
+    signals = []
+    for factor in (1.0, 2.0):
+        config = DynamicsConfig(PAPER_VIBRATION_LOAD_N, PAPER_VIBRATION_SPEED_RPM, PAPER_OPTIMUM_INTERFERENCE_UM,
+                                rig=_with_factor(rig, factor))
+        result = simulate(config, duration_s, Solver.FAST, seed=seed)
+        fs = result.sample_rate_hz
+        signals.append(dh5980_band(result.seat_x_mps2, fs, fs)[int(round(SETTLE_S * fs)):])
+    one, two = signals
+    return 2.0 * one - two, two - one, fs
+
+
+def _parts_of(args) -> tuple[np.ndarray, np.ndarray, float]:
+    return _seat_parts(*args)
+
+
+def fit_bearing_path_factor(base: RigParameters | None = None, seeds: tuple[int, ...] = SEEDS,
+                            duration_s: float = DURATION_S, target_mps2: float = PAPER_FIG17_3X_EXPERIMENT_MPS2,
+                            workers: int = 1) -> float:
+    """The factor that puts the mean 3X (roller pass, seat X) at ``target_mps2`` (``workers`` > 1: the
+    seeds' simulations in parallel processes; the result does not depend on it)."""
+    rig = structure_fit_base() if base is None else base
+    parts = parallel_map(_parts_of, [(rig, s, duration_s) for s in seeds], workers)
+    x_hz = FIT_BASE.frequency_hz(PAPER_VIBRATION_SPEED_RPM)
+
+    def mean_order(factor: float) -> float:
+        return float(np.mean([spectra.order_amplitudes(s0 + factor * sb, fs, x_hz, (FIT_ORDER,)).amplitudes[0]
+                              for s0, sb, fs in parts]))
+    low, high = FACTOR_BRACKET
+    if not mean_order(low) < target_mps2 < mean_order(high):
+        raise PaperError(f"no bearing-path factor in {low:g}-{high:g} gives a mean 3X of {target_mps2} m/s² "
+                         f"(from {mean_order(low):.3g} to {mean_order(high):.3g})")
+    return float(brentq(lambda f: mean_order(f) - target_mps2, low, high, xtol=1e-12, rtol=1e-12))
+
+
+# -- every constant refitted --------------------------------------------------------------------------
+
+def refit_paper_profile(workers: int = 1) -> dict[str, float]:
+    """Path of each field the paper profile fits (``model.paper_profile.PAPER_PROFILE_SOURCES``) -> its
+    value refitted now (``workers``: for the bearing-path factor's simulations)."""
+    thermal = fit_thermal_factors()
+    return {"contact.stiffness_factor": fit_stiffness_factor(),
+            "heat.heat_scale": thermal.heat_scale,
+            "heat.load_independent_torque_n_m": thermal.load_independent_torque_n_m,
+            "thermal_displacement.shaft_lever_m": thermal.shaft_lever_m,
+            "thermal_displacement.cone_lever_m": thermal.cone_lever_m,
+            "structure.bearing_path_factor": fit_bearing_path_factor(workers=workers)}
