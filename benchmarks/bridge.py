@@ -8,7 +8,8 @@ the simulator as fast as the graph goes, unloaded, PLC idle). A client (websocke
 foxglove.sdk.v1) subscribes to /rig/sensors/dh5980_{x,y}/accel and counts, for MEASURE_S of
 wall time from WARMUP_S after the first block: messages/s, samples/s (from each block's own
 sample count) and the blocks missing from the sequence numbers it saw (drop). Each payload is
-decoded with the project's CDR reader (`bag.CdrReader`).
+decoded with the analyser's AccelBlock reader (`analysis.accel_store.parse_accel`, the bag's
+layout reader on the message's schema).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from domains import benchmark_domain_id  # noqa: E402
 
 from tbm_rig_ros import contract  # noqa: E402
-from tbm_rig_ros.bag import CdrReader  # noqa: E402
+from tbm_rig_ros.analysis.accel_store import parse_accel  # noqa: E402
 from tbm_rig_ros.launch import Launcher, load_graph  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -58,12 +59,10 @@ def _url(launcher: Launcher) -> str:
 
 def _block(data: bytes) -> tuple[int, int]:
     """(sequence, number of samples) of an AccelBlock payload."""
-    r = CdrReader(data)
-    r.read_header()
-    sequence = r.uint64()
-    r.string()
-    r.float64()
-    return sequence, len(r.float32_array())
+    head = parse_accel(bytes(data))
+    if head is None:
+        raise SystemExit(f"a {len(data)}-byte payload is not an AccelBlock in little-endian CDR")
+    return head.sequence, head.count
 
 
 def _subscribe(ws) -> dict[int, str]:

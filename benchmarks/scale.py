@@ -44,7 +44,7 @@ from domains import benchmark_domain_id  # noqa: E402
 
 from tbm_rig_ros import contract  # noqa: E402
 from tbm_rig_ros.analysis.accel_store import parse_accel  # noqa: E402
-from tbm_rig_ros.bag import BagReader, CdrReader  # noqa: E402
+from tbm_rig_ros.bag import BagReader, CdrLayout  # noqa: E402
 from tbm_rig_ros.experiment.errors import ConductorError  # noqa: E402
 from tbm_rig_ros.experiment.fleet import Fleet  # noqa: E402
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH  # noqa: E402
@@ -166,6 +166,8 @@ def read_bag(bag: Path, n: int, window: dict) -> dict:
     pairs: dict[str, list[tuple[int, int]]] = defaultdict(list)  # bearing state: (log, stamp)
     with BagReader(bag) as reader:
         types = {name: info.type for name, info in reader.topics.items()}
+        layouts = {name: CdrLayout.of_type(types[name], reader.schema(name)) for name in types
+                   if name.endswith(contract.BEARING_STATE)}
         custom = dict(reader.metadata.custom_data)
         for raw in reader.messages():
             if raw.sequence > 0 and raw.topic in last_seq:
@@ -177,7 +179,7 @@ def read_bag(bag: Path, n: int, window: dict) -> dict:
             payload += len(raw.data)
             samples += _samples(types[raw.topic], raw.data)
             if raw.topic.endswith(contract.BEARING_STATE):
-                pairs[raw.topic].append((raw.log_time_ns, CdrReader(raw.data).read_header()[0]))
+                pairs[raw.topic].append((raw.log_time_ns, _stamp_ns(layouts[raw.topic], raw.data)))
     rtf = {topic: _slope(p) for topic, p in sorted(pairs.items())}
     end_lag = {topic: (p[-1][0] - p[-1][1]) / 1e9 for topic, p in sorted(pairs.items())}
     accel = {t: c for t, c in counts.items() if types[t] == "tbm_rig_msgs/msg/AccelBlock"}
@@ -190,6 +192,14 @@ def read_bag(bag: Path, n: int, window: dict) -> dict:
             "min_blocks_fraction": min(accel.values()) / (BLOCK_HZ * seconds) if accel else 0.0,
             "lost": lost, "sequence_gaps": sum(gaps.values()),
             "rigs_seen": len({contract.rig_namespace(t) for t in types}) == n}
+
+
+def _stamp_ns(layout: CdrLayout, data: bytes) -> int:
+    """The header stamp (ns) of a payload; SystemExit if it does not fit its schema's layout."""
+    reading = layout.read(data)
+    if reading is None:
+        raise SystemExit(f"a {len(data)}-byte payload does not fit its topic's schema")
+    return reading.value("header.stamp.sec") * 1_000_000_000 + reading.value("header.stamp.nanosec")
 
 
 def _samples(type_name: str, data: bytes) -> int:

@@ -1,23 +1,58 @@
 """AccelBlock payloads read without deserialising them: the small fields, and where the float32
 samples sit (`sample_store` keeps them out of memory).
 
-An AccelBlock's CDR layout is fixed (header, sequence, sensor_id, sample_rate_hz, samples_mps2),
-so the offset of the sample array follows from the two string lengths; `parse_accel` reads the
-small fields with `struct` and views the samples with `np.frombuffer`. The first block of each
-topic is also decoded by rosbags and the two compared (`matches`): a topic whose schema differs
-from this layout is decoded by rosbags instead.
+The layout is the bag's layout reader's (`tbm_rig_ros.bag.cdr.CdrLayout`) computed from
+AccelBlock's definition (msg_schemas/tbm_rig_msgs/msg/AccelBlock.msg): `parse_accel` reads one
+payload's small fields and where its samples start, `parse_accel_rows` the small fields of many
+payloads laid out alike as numpy columns. A topic whose schema gives another layout
+(`same_layout`), or whose first block disagrees with rosbags' decoding (`matches`), is decoded by
+rosbags instead.
 """
 
 from __future__ import annotations
 
-import struct
-from typing import NamedTuple
+import functools
+from typing import Any, NamedTuple
 
 import numpy as np
 
+from tbm_rig_ros.bag import BagError, message_definition
+from tbm_rig_ros.bag.cdr import CdrLayout
+
+ACCEL_BLOCK = "tbm_rig_msgs/msg/AccelBlock"
+HEAD_FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "sequence", "sensor_id",
+               "sample_rate_hz", "samples_mps2")
+"""The fields `parse_accel` reads, in the order `_head_at` gives their indices."""
 SAMPLE_BYTES = 4   # float32 on the wire and in the spill file
-_CDR = 4           # encapsulation header
-_MAX_PADDING = 3
+_NS_PER_S = 1_000_000_000
+
+
+@functools.lru_cache(maxsize=1)
+def accel_layout() -> CdrLayout | None:
+    """AccelBlock's layout from its definition; None if the definition cannot be found or read,
+    or lacks a field of HEAD_FIELDS."""
+    try:
+        layout = CdrLayout.of_type(ACCEL_BLOCK, message_definition(ACCEL_BLOCK))
+    except BagError:
+        return None
+    return layout if set(HEAD_FIELDS) <= set(layout.names) else None
+
+
+@functools.lru_cache(maxsize=1)
+def _head_at() -> tuple[int, ...]:
+    """Where each of HEAD_FIELDS is in `accel_layout`'s fields."""
+    layout = accel_layout()
+    return () if layout is None else tuple(map(layout.names.index, HEAD_FIELDS))
+
+
+def same_layout(types: dict[str, Any]) -> bool:
+    """Whether a bag's AccelBlock schema (rosbags field definitions `types`) lays the message out
+    as `accel_layout` reads it."""
+    layout = accel_layout()
+    try:
+        return layout is not None and CdrLayout.of_types(types, ACCEL_BLOCK).fields == layout.fields
+    except BagError:
+        return False
 
 
 class AccelHead(NamedTuple):
@@ -32,33 +67,16 @@ class AccelHead(NamedTuple):
     samples_offset: int   # byte offset of samples_mps2[0] in the payload
 
 
-def _string(data: bytes, pos: int) -> tuple[str, int]:
-    """(text, position after it) of a CDR string whose length prefix is at body offset `pos`."""
-    pos += -pos % 4
-    (length,) = struct.unpack_from("<I", data, _CDR + pos)
-    raw = data[_CDR + pos + 4:_CDR + pos + 4 + length]
-    return bytes(raw[:-1]).decode("utf-8"), pos + 4 + length
-
-
 def parse_accel(data: bytes) -> AccelHead | None:
     """The head of a little-endian AccelBlock payload; None if the bytes do not fit the layout
     (big-endian, or lengths that overrun the payload): decode those with rosbags."""
-    if len(data) < _CDR + 16 or data[1] != 1:
+    layout = accel_layout()
+    reading = layout.read(data) if layout is not None else None
+    if reading is None:
         return None
-    try:
-        sec, nanosec = struct.unpack_from("<iI", data, _CDR)
-        frame_id, pos = _string(data, 8)
-        pos += -pos % 8
-        (sequence,) = struct.unpack_from("<Q", data, _CDR + pos)
-        sensor_id, pos = _string(data, pos + 8)
-        pos += -pos % 8
-        rate, count = struct.unpack_from("<dI", data, _CDR + pos)
-    except (struct.error, UnicodeDecodeError):
-        return None
-    start = _CDR + pos + 12
-    if not 0 <= len(data) - (start + SAMPLE_BYTES * count) <= _MAX_PADDING:
-        return None
-    return AccelHead(sec * 1_000_000_000 + nanosec, frame_id, sequence, sensor_id, rate, count, start)
+    sec, nanosec, frame_id, sequence, sensor_id, rate, samples = map(reading.values.__getitem__, _head_at())
+    return AccelHead(sec * _NS_PER_S + nanosec, frame_id, sequence, sensor_id, rate, samples.size,
+                     reading.starts[_head_at()[-1]])
 
 
 class AccelRows(NamedTuple):
@@ -76,34 +94,24 @@ def parse_accel_rows(payloads: list[bytes]) -> AccelRows | None:
     """The blocks of `payloads` (all of one length); None unless every one has the first one's
     string lengths and sample count (then every field sits at the same offset). Only the heads
     are copied (into one array); the samples stay in the payloads."""
-    head = parse_accel(payloads[0])
-    if head is None:
+    layout = accel_layout()
+    reading = layout.read(payloads[0]) if layout is not None else None
+    if layout is None or reading is None:
         return None
-    span = head.samples_offset
+    at = _head_at()[-1]
+    span = reading.starts[at]
     rows = np.frombuffer(b"".join([data[:span] for data in payloads]), dtype=np.uint8).reshape(len(payloads), span)
-    seq_at = _CDR + _align8(12 + len(head.frame_id.encode()) + 1)
-    rate_at = _CDR + _align8(seq_at - _CDR + 12 + len(head.sensor_id.encode()) + 1)
-    fixed = ((_CDR + 8, 4), (seq_at + 8, 4), (rate_at + 8, 4))  # both string lengths, the count
-    if rate_at + 12 != span or any((rows[:, at:at + n] != rows[0, at:at + n]).any() for at, n in fixed):
+    if not layout.alike(rows, reading):
         return None
-    column = lambda at, n, dtype: np.ascontiguousarray(rows[:, at:at + n]).view(dtype).ravel()  # noqa: E731
-    stamps = column(_CDR, 4, "<i4").astype(np.int64) * 1_000_000_000 + column(_CDR + 4, 4, "<u4")
-    return AccelRows(stamps, column(seq_at, 8, "<u8").astype(np.int64), column(rate_at, 8, "<f8"),
-                     head.count, payloads, span)
-
-
-def _align8(offset: int) -> int:
-    return offset + (-offset % 8)
-
-
-def samples_of(data: bytes, head: AccelHead) -> np.ndarray:
-    """The float32 samples of a parsed payload (a view, no copy)."""
-    return np.frombuffer(data, dtype="<f4", count=head.count, offset=head.samples_offset)
+    column = functools.partial(layout.column, rows, reading)
+    stamps = column("header.stamp.sec").astype(np.int64) * _NS_PER_S + column("header.stamp.nanosec")
+    return AccelRows(stamps, column("sequence").astype(np.int64), column("sample_rate_hz"),
+                     reading.counts[at], payloads, span)
 
 
 def matches(head: AccelHead, decoded) -> bool:
     """Whether the fast parse agrees with rosbags' decoding of the same payload."""
-    stamp = decoded.header.stamp.sec * 1_000_000_000 + decoded.header.stamp.nanosec
+    stamp = decoded.header.stamp.sec * _NS_PER_S + decoded.header.stamp.nanosec
     return (head.stamp_ns, head.frame_id, head.sequence, head.sensor_id, head.sample_rate_hz,
             head.count) == (stamp, decoded.header.frame_id, decoded.sequence, decoded.sensor_id,
                             decoded.sample_rate_hz, len(decoded.samples_mps2))

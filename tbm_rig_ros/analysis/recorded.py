@@ -17,17 +17,16 @@ import numpy as np
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.analysis.errors import AnalysisError
-from tbm_rig_ros.analysis.accel_store import matches, parse_accel, parse_accel_rows
+from tbm_rig_ros.analysis.accel_store import ACCEL_BLOCK, matches, parse_accel, parse_accel_rows, same_layout
 from tbm_rig_ros.analysis.sample_store import SampleWriter, StoredSamples
 from tbm_rig_ros.bag import BagError, BagReader, MessageBatch
 from tbm_rig_ros.bag.reader import RawMessage
 from tbm_rig_ros.analysis.flat_cdr import FlatLayout
-from tbm_rig_ros.bag.schema import ros2_type_name
 from tbm_rig_ros.bag.typestore import MessageDecoder, types_from_definition
 
 PLC = "tbm_rig_msgs/msg/PlcState"
 BEARING = "tbm_rig_msgs/msg/BearingState"
-ACCEL = "tbm_rig_msgs/msg/AccelBlock"
+ACCEL = ACCEL_BLOCK
 TEMPERATURE = "sensor_msgs/msg/Temperature"
 PLC_FIELDS = ("thrust_n", "speed_rpm", "interference_um", "thrust_setpoint_n", "mode",
               "speed_setpoint_rpm", "program_step")
@@ -191,7 +190,8 @@ def _rig_topics(topics, rig: str | None, path: Path) -> set[str]:
 def _load(reader: BagReader, path: Path, rig: str | None, opened_with: str) -> RecordedRun:
     decoder = MessageDecoder.for_bag(reader)
     wanted = _rig_topics(reader.topics, rig, path)
-    topics = {name: _TopicReader(name, info.type, decoder, _flat_layout(reader, name, info.type))
+    topics = {name: _TopicReader(name, info.type, decoder, _flat_layout(reader, name, info.type),
+                                 info.type == ACCEL and same_layout(_types(reader, name, ACCEL)))
               for name, info in reader.topics.items() if name in wanted}
     failure = _read_all(reader.batches(sorted(wanted)), topics)
     types = {t: r.type_name for t, r in topics.items()}
@@ -258,8 +258,12 @@ def _wanted_of(msg, type_name: str) -> tuple:
 def _flat_layout(reader: BagReader, topic: str, type_name: str) -> FlatLayout | None:
     if type_name not in (PLC, BEARING, TEMPERATURE):
         return None
-    types = types_from_definition(type_name, reader.schema(topic), reader.schema_encoding(topic))
-    return FlatLayout.of(types, ros2_type_name(type_name), wanted_fields(type_name))
+    return FlatLayout.of(_types(reader, topic, type_name), type_name, wanted_fields(type_name))
+
+
+def _types(reader: BagReader, topic: str, type_name: str) -> dict:
+    """rosbags field definitions of the topic's schema in the bag."""
+    return types_from_definition(type_name, reader.schema(topic), reader.schema_encoding(topic))
 
 
 BATCH = 2048
@@ -279,9 +283,11 @@ class _TopicReader:
     Payloads wait in `_pending` and are read `BATCH` at a time: each run of equal-length payloads
     whose strings have equal lengths is read column-wise by numpy (`FlatLayout.columns`,
     `parse_accel_rows`); any other payload one at a time. The first payload of every topic is
-    also decoded by rosbags: if the fast reading disagrees, rosbags reads the whole topic."""
+    also decoded by rosbags: if the fast reading disagrees, rosbags reads the whole topic, as it
+    does an AccelBlock topic whose schema does not fit `parse_accel`'s layout (`accel_fits`)."""
 
-    def __init__(self, topic: str, type_name: str, decoder: MessageDecoder, flat: FlatLayout | None = None) -> None:
+    def __init__(self, topic: str, type_name: str, decoder: MessageDecoder, flat: FlatLayout | None = None,
+                 accel_fits: bool = False) -> None:
         self.topic, self.type_name, self._decoder, self._flat = topic, type_name, decoder, flat
         self.count = 0
         self._mcap_sequences: list[np.ndarray] = []
@@ -296,7 +302,7 @@ class _TopicReader:
         self._pending_file: Path | None = None
         self._pending_batches = 0                # batches (chunks) the pending payloads keep in memory
         self._pending_rows: list[tuple] = []     # values read one message at a time, not yet stored
-        self._fast = self._accel is not None or flat is not None
+        self._fast = (self._accel is not None and accel_fits) or flat is not None
         self.read = self._accel is not None or bool(self._fields)  # else its payloads are only counted
 
     def add(self, batch: MessageBatch) -> None:
@@ -308,7 +314,7 @@ class _TopicReader:
         if not self.read:
             return
         if first:
-            self._fast = self._fast and self._agrees(bytes(batch.payloads[0]))
+            self._fast = self._agrees(bytes(batch.payloads[0]))
         if self._pending and batch.file != self._pending_file:
             self.flush()
         self._pending.extend(batch.payloads)
@@ -320,10 +326,12 @@ class _TopicReader:
             self.flush()
 
     def _agrees(self, data: bytes) -> bool:
-        """Whether the fast reading of the topic's first payload equals rosbags' decoding (a
-        payload that matches no schema raises BagError here)."""
+        """Whether the topic is read fast and the fast reading of its first payload equals
+        rosbags' decoding (a payload that matches no schema raises BagError here, fast or not)."""
         raw = RawMessage(self.topic, 0, 0, 0, data)
         msg = self._decoder.decode(raw, 1)
+        if not self._fast:
+            return False
         if self._accel is not None:
             head = parse_accel(raw.data)
             return head is not None and matches(head, msg)

@@ -8,12 +8,12 @@ rclpy raw subscriptions deliver) and read back with the bag's own schemas.
         bag.write("/rig/accel", cdr_bytes, log_time_ns, sequence=seq)
 
     with BagReader(Path("bags/run1")) as bag:
+        layout = CdrLayout.of_type("tbm_rig_msgs/msg/AccelBlock", bag.schema("/rig/accel"))
         for msg in bag.messages(["/rig/accel"]):
-            r = CdrReader(msg.data)
-            stamp_ns, frame_id = r.read_header()
+            samples = layout.read(msg.data).value("samples_mps2")
 """
 
-from .cdr import CdrReader
+from .cdr import CdrLayout, CdrReading
 from .errors import BagError
 from .info import bag_info
 from .metadata import BagMetadata, FileInfo, TopicInfo, read_metadata, write_metadata
@@ -31,7 +31,8 @@ __all__ = [
     "BagReader",
     "BagWriter",
     "PartialWrite",
-    "CdrReader",
+    "CdrLayout",
+    "CdrReading",
     "FileInfo",
     "FileRecovery",
     "MessageBatch",

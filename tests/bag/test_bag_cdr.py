@@ -1,4 +1,5 @@
-"""CdrReader on hand-made bytes (alignment from the end of the header) and on rclpy output."""
+"""CdrLayout (the one CDR reader) on bytes serialized independently: by rosbags' serializer, by
+rclpy, and by hand; layouts computed from message definitions."""
 
 from __future__ import annotations
 
@@ -6,87 +7,158 @@ import struct
 
 import numpy as np
 import pytest
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from tbm_rig_ros.bag import BagError, CdrReader
+from tbm_rig_ros.bag import BagError, CdrLayout, message_definition
 
-HEADER = b"\x00\x01\x00\x00"
-
-
-def accel_block_bytes(samples: list[float]) -> bytes:
-    """tbm_rig_msgs/AccelBlock laid out by hand; offsets are from the end of HEADER."""
-    body = struct.pack("<iI", -2, 300_000_000)          # 0: stamp sec, nanosec
-    body += struct.pack("<I", 6) + b"mount\x00"         # 8: frame_id, ends at 18
-    body += b"\x00" * 6                                 # 18 -> 24: align uint64 to 8
-    body += struct.pack("<Q", 2**40 + 5)                # 24: sequence
-    body += struct.pack("<I", 4) + b"abc\x00"           # 32: sensor_id, ends at 40
-    body += struct.pack("<d", 25_600.0)                 # 40: sample_rate_hz (aligned)
-    body += struct.pack("<I", len(samples))             # 48: count
-    body += struct.pack(f"<{len(samples)}f", *samples)  # 52: samples
-    return HEADER + body
+ACCEL_BLOCK = "tbm_rig_msgs/msg/AccelBlock"
+TYPES = {
+    "t/msg/AfterByte": "uint8 flag\nfloat64 value",
+    "t/msg/Floats": "uint8 flag\nfloat32[] values\nuint8 tail\nfloat64 last",
+    "t/msg/Stamped": "std_msgs/Header header\nuint8 flag\nfloat64 value",
+    "t/msg/Doubles": "float64[] values\nuint8 tail",
+    "t/msg/Fixed": "uint8 flag\nfloat64[2] pair\nstring label\nint16 small",
+}
 
 
-def test_hand_made_accel_block():
-    data = accel_block_bytes([1.5, -2.25, 3.0])
-    reader = CdrReader(data)
-    assert reader.read_header() == (-2 * 1_000_000_000 + 300_000_000, "mount")
-    assert reader.offset == 18
-    assert reader.uint64() == 2**40 + 5  # only right if aligned relative to the body
-    assert reader.string() == "abc"
-    assert reader.float64() == 25_600.0
-    samples = reader.float32_array()
-    assert samples.tolist() == [1.5, -2.25, 3.0] and samples.dtype == np.float32
-    assert reader.remaining == 0
+@pytest.fixture(scope="module")
+def store():
+    """rosbags' Jazzy type store with the test types and AccelBlock (msg_schemas/) registered."""
+    typestore = get_typestore(Stores.ROS2_JAZZY)
+    for name, text in TYPES.items():
+        typestore.register(get_types_from_msg(text, name))
+    typestore.register(get_types_from_msg(message_definition(ACCEL_BLOCK).split("\n" + "=" * 80)[0],
+                                          ACCEL_BLOCK))
+    return typestore
 
 
-def test_float32_array_is_a_zero_copy_view():
-    data = accel_block_bytes([float(i) for i in range(1000)])
-    reader = CdrReader(data)
-    reader.read_header(), reader.uint64(), reader.string(), reader.float64()
-    samples = reader.float32_array()
-    assert np.shares_memory(samples, np.frombuffer(data, dtype=np.uint8))
-    assert not samples.flags.writeable and samples[999] == 999.0
+def layout_of(name: str) -> CdrLayout:
+    """The layout from the definition text, Header and Time appended as rosbag2 writes schemas."""
+    header = message_definition("std_msgs/msg/Header")
+    return CdrLayout.of_type(name, TYPES[name] + "\n" + "=" * 80 + "\nMSG: std_msgs/Header\n" + header)
 
 
-def test_small_types_and_float64_array():
-    body = bytes([7, 1]) + b"\x00\x00" + struct.pack("<if", -9, 0.5)  # 0 u8, 1 bool, 4, 8
-    body += b"\x00" * 4 + struct.pack("<q", -(2**40))                 # 16: int64
-    body += struct.pack("<I", 2) + b"\x00" * 4                        # 24: count, pad to 32
-    body += struct.pack("<2d", 1.0, 2.0) + struct.pack("<I", 0)      # 32: doubles; 48: count
-    reader = CdrReader(HEADER + body)
-    assert (reader.uint8(), reader.boolean(), reader.int32(), reader.float32()) == (7, True, -9, 0.5)
-    assert reader.int64() == -(2**40)
-    assert reader.float64_array().tolist() == [1.0, 2.0]
-    assert reader.float32_array().size == 0 and reader.remaining == 0
+def serialize(store, type_name: str, **fields) -> bytes:
+    return bytes(store.serialize_cdr(store.types[type_name](**fields), type_name))
 
 
-def test_empty_string_and_zero_length_string():
-    reader = CdrReader(HEADER + struct.pack("<I", 1) + b"\x00" + b"\x00" * 3 + struct.pack("<I", 0))
-    assert reader.string() == "" and reader.string() == ""
+def header(store, sec: int, nanosec: int, frame_id: str):
+    time = store.types["builtin_interfaces/msg/Time"](sec=sec, nanosec=nanosec)
+    return store.types["std_msgs/msg/Header"](stamp=time, frame_id=frame_id)
 
 
-@pytest.mark.parametrize("data, match", [
-    (b"\x00\x01", "no encapsulation header"),
-    (b"\x00\x00\x00\x00" + bytes(8), "unsupported CDR encapsulation 0000"),
-])
-def test_bad_headers(data, match):
-    with pytest.raises(BagError, match=match):
-        CdrReader(data)
+def test_a_float64_after_a_uint8_is_aligned_to_eight(store):
+    data = serialize(store, "t/msg/AfterByte", flag=7, value=-2.5)
+    reading = layout_of("t/msg/AfterByte").read(data)
+    assert reading.values == [7, -2.5]
+    assert reading.starts == [4, 12]   # body offsets 0 and 8: seven bytes of padding between
 
 
-def test_reading_past_the_end():
-    with pytest.raises(BagError, match="too short"):
-        CdrReader(HEADER + b"\x01\x00").uint32()
-    with pytest.raises(BagError, match="string of 100 bytes"):
-        CdrReader(HEADER + struct.pack("<I", 100) + b"abc").string()
-    with pytest.raises(BagError, match="array of 1000"):
-        CdrReader(HEADER + struct.pack("<I", 1000) + bytes(16)).float32_array()
+@pytest.mark.parametrize("values", [[], [1.5], [0.25, -3.0, 7.0]], ids=["empty", "one", "three"])
+def test_a_sequence_of_float32(store, values):
+    data = serialize(store, "t/msg/Floats", flag=1, values=np.array(values, dtype=np.float32),
+                     tail=9, last=6.125)
+    reading = layout_of("t/msg/Floats").read(data)
+    assert reading.names == ("flag", "values", "tail", "last")
+    assert reading.values[0] == 1 and reading.values[2:] == [9, 6.125]
+    floats = reading.value("values")
+    assert floats.dtype == np.float32 and floats.tolist() == values
+    assert reading.counts[1] == len(values) and reading.prefixes == [8]   # the count at body offset 4
+    assert reading.starts[1] == 12                                       # float32s right after it
+
+
+def test_a_sequence_is_a_read_only_view_of_the_payload(store):
+    data = serialize(store, "t/msg/Floats", flag=1, values=np.arange(1000, dtype=np.float32), tail=9, last=0.0)
+    floats = layout_of("t/msg/Floats").read(data).value("values")
+    assert np.shares_memory(floats, np.frombuffer(data, np.uint8)) and not floats.flags.writeable
+
+
+@pytest.mark.parametrize("values, tail_at", [([], 4 + 4), ([2.5], 4 + 16)], ids=["empty", "one"])
+def test_float64_elements_are_aligned_only_when_there_are_some(store, values, tail_at):
+    """The count sits at body 0; a float64 element would start at 8 (not 4), an empty sequence
+    leaves the next field right after the count."""
+    data = serialize(store, "t/msg/Doubles", values=np.array(values), tail=5)
+    reading = layout_of("t/msg/Doubles").read(data)
+    assert reading.value("values").tolist() == values and reading.value("tail") == 5
+    assert reading.starts[1] == tail_at
+
+
+@pytest.mark.parametrize("frame_id", ["", "a", "abc", "abcd", "seat_mount"])
+def test_a_header_then_a_uint8_and_a_float64(store, frame_id):
+    data = serialize(store, "t/msg/Stamped", header=header(store, -2, 300_000_000, frame_id),
+                     flag=3, value=51_200.0)
+    reading = layout_of("t/msg/Stamped").read(data)
+    assert reading.names == ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "flag", "value")
+    assert reading.values == [-2, 300_000_000, frame_id, 3, 51_200.0]
+    flag_at = 4 + 8 + 4 + len(frame_id) + 1                      # header, stamp, length, text, NUL
+    assert reading.starts[3] == flag_at and (reading.starts[4] - 4) % 8 == 0
+    assert struct.unpack_from("<d", data, reading.starts[4]) == (51_200.0,)
+
+
+def test_a_fixed_array_then_a_string(store):
+    data = serialize(store, "t/msg/Fixed", flag=1, pair=np.array([2.0, 3.0]), label="xy", small=-4)
+    reading = layout_of("t/msg/Fixed").read(data)
+    assert reading.value("pair").tolist() == [2.0, 3.0] and reading.starts[1] == 12
+    assert (reading.value("label"), reading.value("small")) == ("xy", -4)
+
+
+def accel_block(store, sequence: int, frame_id: str, sensor_id: str, samples: list[float]) -> bytes:
+    return serialize(store, ACCEL_BLOCK, header=header(store, 12, 34, frame_id), sequence=sequence,
+                     sensor_id=sensor_id, sample_rate_hz=25_600.0,
+                     samples_mps2=np.array(samples, dtype=np.float32))
+
+
+def test_accel_block_from_its_definition(store):
+    data = accel_block(store, 2**40 + 5, "mount", "abc", [1.5, -2.25, 3.0])
+    layout = CdrLayout.of_type(ACCEL_BLOCK, message_definition(ACCEL_BLOCK))
+    reading = layout.read(data)
+    assert reading.values[:6] == [12, 34, "mount", 2**40 + 5, "abc", 25_600.0]
+    assert reading.value("samples_mps2").tolist() == [1.5, -2.25, 3.0]
+    # by hand: frame_id ends at body 18, sequence at 24, sensor_id 32..40, rate 40, count 48
+    assert reading.starts[3:] == [4 + 24, 4 + 36, 4 + 40, 4 + 52]
+
+
+def test_columns_of_payloads_laid_out_alike(store):
+    layout = CdrLayout.of_type(ACCEL_BLOCK, message_definition(ACCEL_BLOCK))
+    payloads = [accel_block(store, k, "seat", "dh", [float(k), 2.0 * k]) for k in range(5)]
+    rows = np.frombuffer(b"".join(payloads), np.uint8).reshape(5, -1)
+    reading = layout.read(payloads[0])
+    assert layout.alike(rows, reading)
+    assert layout.column(rows, reading, "sequence").tolist() == [0, 1, 2, 3, 4]
+    assert layout.column(rows, reading, "samples_mps2").tolist() == [[k, 2.0 * k] for k in range(5)]
+    assert bytes(layout.column(rows, reading, "header.frame_id")[4]) == b"seat"
+
+
+def test_strings_that_trade_lengths_are_not_alike(store):
+    """Two payloads of one length whose strings trade lengths ('ab','c' and 'a','bc')."""
+    layout = CdrLayout.of_type(ACCEL_BLOCK, message_definition(ACCEL_BLOCK))
+    payloads = [accel_block(store, 1, "ab", "c", [1.0]), accel_block(store, 1, "a", "bc", [1.0])]
+    assert len(payloads[0]) == len(payloads[1])
+    rows = np.frombuffer(b"".join(payloads), np.uint8).reshape(2, -1)
+    assert not layout.alike(rows, layout.read(payloads[0]))
+
+
+def test_bytes_that_do_not_fit_are_refused(store):
+    layout = layout_of("t/msg/Floats")
+    good = serialize(store, "t/msg/Floats", flag=1, values=np.ones(3, np.float32), tail=2, last=1.0)
+    big_endian = bytes(store.serialize_cdr(store.types["t/msg/Floats"](
+        flag=1, values=np.ones(3, np.float32), tail=2, last=1.0), "t/msg/Floats", little_endian=False))
+    assert layout.read(good) is not None
+    assert layout.read(big_endian) is None
+    assert layout.read(good[:-1]) is None                       # cut
+    assert layout.read(good + bytes(3)) is not None             # padding to a multiple of 4
+    assert layout.read(good + bytes(4)) is None                 # more than padding left over
+    assert layout.read(good[:8] + struct.pack("<I", 1000) + good[12:]) is None   # count overruns
+
+
+def test_a_sequence_of_messages_is_refused_naming_the_field():
+    with pytest.raises(BagError, match=r"t/msg/Many\.stamps: a sequence or array of messages"):
+        CdrLayout.of_type("t/msg/Many", "builtin_interfaces/Time[] stamps\n" + "=" * 80
+                          + "\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n")
 
 
 def test_matches_rclpy_serialization():
     from rclpy import serialization
-    from rosgraph_msgs.msg import Clock
-    from sensor_msgs.msg import Temperature
-
     from tbm_rig_msgs.msg import AccelBlock
 
     msg = AccelBlock()
@@ -94,17 +166,7 @@ def test_matches_rclpy_serialization():
     msg.header.frame_id, msg.sequence, msg.sensor_id = "seat", 9, "dh5980_y"
     msg.sample_rate_hz = 51_200.0
     msg.samples_mps2 = [0.25 * i for i in range(257)]
-    reader = CdrReader(serialization.serialize_message(msg))
-    assert reader.read_header() == (12_000_000_034, "seat")
-    assert (reader.uint64(), reader.string(), reader.float64()) == (9, "dh5980_y", 51_200.0)
-    assert reader.float32_array().tolist() == [0.25 * i for i in range(257)]
-
-    temp = Temperature(temperature=61.5, variance=0.5)
-    temp.header.frame_id = "body"
-    reader = CdrReader(serialization.serialize_message(temp))
-    assert reader.read_header() == (0, "body") and (reader.float64(), reader.float64()) == (61.5, 0.5)
-
-    tick = Clock()
-    tick.clock.sec, tick.clock.nanosec = 5, 6
-    reader = CdrReader(serialization.serialize_message(tick))
-    assert (reader.int32(), reader.uint32()) == (5, 6)
+    layout = CdrLayout.of_type(ACCEL_BLOCK, message_definition(ACCEL_BLOCK))
+    reading = layout.read(serialization.serialize_message(msg))
+    assert reading.values[:6] == [12, 34, "seat", 9, "dh5980_y", 51_200.0]
+    assert reading.value("samples_mps2").tolist() == [0.25 * i for i in range(257)]

@@ -1,5 +1,5 @@
 """Real messages (serialized by rclpy) written by BagWriter, read back by three readers:
-ours (BagReader + CdrReader), rosbags (AnyReader, types only from the bag) and mcap_ros2."""
+ours (BagReader + CdrLayout), rosbags (AnyReader, types only from the bag) and mcap_ros2."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from rosbags.rosbag2 import Reader as Rosbag2Reader  # noqa: E402
 from tbm_rig_ros.bag import (  # noqa: E402
     BagReader,
     BagWriter,
-    CdrReader,
+    CdrLayout,
     QosProfile,
     type_hash,
     typestore_from_bag,
@@ -110,7 +110,7 @@ def check_accel(actual, expected: AccelBlock) -> None:
                           np.asarray(expected.samples_mps2, dtype=np.float32))
 
 
-def test_our_reader_and_cdr_reader(recorded):
+def test_our_reader_and_cdr_layout(recorded):
     path, sent = recorded
     with BagReader(path) as bag:
         got = list(bag.messages())
@@ -125,30 +125,31 @@ def test_our_reader_and_cdr_reader(recorded):
         assert bag.metadata.end_time_ns == sent[-1].log_time_ns
         assert [m.sequence for m in bag.messages([CLOCK])] == [1, 8, 36, 15, 22, 29]
         assert bag.schema(ACCEL).startswith("# One block of samples")
+        layouts = {t: CdrLayout.of_type(i.type, bag.schema(t)) for t, i in bag.topics.items()}
         for raw, item in zip(got, sent):
-            decode_with_cdr_reader(raw, item)
+            decode_with_cdr_layout(layouts[raw.topic], raw, item)
 
 
-def decode_with_cdr_reader(raw, item: Sent) -> None:
-    reader = CdrReader(raw.data)
+def decode_with_cdr_layout(layout: CdrLayout, raw, item: Sent) -> None:
+    reading = layout.read(raw.data)
+    assert reading is not None  # the payload fits its layout, at most padding left over
+    value = reading.value
     if raw.topic == ACCEL:
-        stamp_ns, frame_id = reader.read_header()
         expected = item.message
-        assert stamp_ns == expected.header.stamp.sec * S + expected.header.stamp.nanosec
-        assert frame_id == "cutter_seat"
-        assert (reader.uint64(), reader.string()) == (expected.sequence, "dh5980_x")
-        assert reader.float64() == 25_600.0
-        samples = reader.float32_array()
+        assert (value("header.stamp.sec"), value("header.stamp.nanosec")) == \
+            (expected.header.stamp.sec, expected.header.stamp.nanosec)
+        assert value("header.frame_id") == "cutter_seat"
+        assert (value("sequence"), value("sensor_id")) == (expected.sequence, "dh5980_x")
+        assert value("sample_rate_hz") == 25_600.0
+        samples = value("samples_mps2")
         assert samples.dtype == np.float32 and not samples.flags.writeable
         assert np.array_equal(samples, np.asarray(expected.samples_mps2, dtype=np.float32))
     elif raw.topic == TEMP:
-        stamp_ns, frame_id = reader.read_header()
-        assert frame_id == "cutter_body" and stamp_ns % S == 7
-        assert (reader.float64(), reader.float64()) == \
+        assert value("header.frame_id") == "cutter_body" and value("header.stamp.nanosec") == 7
+        assert (value("temperature"), value("variance")) == \
             (item.message.temperature, item.message.variance)
     else:
-        assert (reader.int32(), reader.uint32()) == (item.message.clock.sec, 123_456_789)
-    assert reader.remaining < 8  # at most padding left
+        assert (value("clock.sec"), value("clock.nanosec")) == (item.message.clock.sec, 123_456_789)
 
 
 def test_rosbags_anyreader_with_types_only_from_the_bag(recorded):

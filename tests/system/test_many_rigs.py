@@ -128,11 +128,13 @@ def test_the_rigs_are_not_copies_of_one_another(fleet_bag) -> None:
 
 def _last_stamp(bag: Path, topic: str) -> int:
     """Header stamp (wall-clock ns on this graph) of the topic's last message in the bag."""
-    from tbm_rig_ros.bag import CdrReader
+    from tbm_rig_ros.bag import CdrLayout
     with BagReader(bag) as reader:
+        layout = CdrLayout.of_type(reader.topics[topic].type, reader.schema(topic))
         data = None
         for raw in reader.messages([topic]):
             data = raw.data
     assert data is not None, topic
-    stamp_ns, _ = CdrReader(data).read_header()
-    return stamp_ns
+    reading = layout.read(data)
+    assert reading is not None, topic
+    return reading.value("header.stamp.sec") * 1_000_000_000 + reading.value("header.stamp.nanosec")
