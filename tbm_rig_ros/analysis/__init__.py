@@ -14,10 +14,12 @@ package; nothing here imports it. Submodules import each other directly, never t
 | `spectra`  | amplitude spectra, order amplitudes 1X…5X, peak, RMS, the paper's median-average filter |
 | `nonlinear`| phase trajectory, Poincaré sections, motion class, Lyapunov (Benettin, Rosenstein) |
 | `compare`  | measured vs model rows for the bag's longest hold (`tbm-rig analyse BAG`) |
+| `recorded_model` | whether the replay's model is the one the bag records (its model hash) |
 | `calibrate`| the thermal network fitted to a probe history (`tbm-rig calibrate thermal`) |
 | `modal`    | output-only modal identification, FDD/EFDD (`tbm-rig calibrate modal`)  |
 | `report`   | that comparison as text and CSV                                        |
 | `table`    | the plain-text and CSV table writer every table goes through           |
+| `workers`  | the package's one way to run work in other processes (`WorkerPool`, spawn) |
 """
 
 from tbm_rig_ros.analysis.compare import Analysis, Row, analyse_bag, analyse_run

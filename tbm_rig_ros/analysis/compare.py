@@ -20,6 +20,7 @@ import tbm_rig_ros.analysis.replay as rp
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.holds import Hold, find_holds
 from tbm_rig_ros.analysis.recorded import RecordedRun, load_run
+from tbm_rig_ros.analysis.recorded_model import model_check
 from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET, MemoryBudget, Moments, moments
 from tbm_rig_ros.model import OperatingPoint, SteadyPrediction, predict_steady
 from tbm_rig_ros.model.profile_file import ProfileFile
@@ -53,6 +54,7 @@ class Analysis:
     window_ns: tuple[int, int]
     rows: tuple[Row, ...]
     steady: SteadyPrediction      # the model's steady state at the operating point (no run needed)
+    findings: tuple[str, ...] = ()  # e.g. the replay's model is not the recording's (`recorded_model`)
 
 
 def analyse_bag(path: Path, profile_file: ProfileFile | None = None, rig: str | None = None,
@@ -73,12 +75,13 @@ def analyse_run(run: RecordedRun, profile_file: ProfileFile | None = None,
     window = (hold.start_ns + round(SETTLE_S * 1e9), hold.end_ns)
     op = OperatingPoint(radial_load_n=hold.radial_load_n, speed_rpm=hold.speed_rpm,
                         interference_um=hold.interference_um)
-    params = rp.run_parameters(run, rp.accel_rate_hz(run), profile_file)
+    params = rp.vibration_parameters(run, profile_file)
     model, predicted = rp.replay_moments(run, params, window, dynamics=rp.uses_dynamics(run),
                                          memory_mb=budget.memory_mb)
     rows = (_temperature_rows(run, model, window) + _accel_rows(run, predicted, window, budget.chunk_samples)
             + _count_rows(run))
-    return Analysis(run, op, window, tuple(rows), predict_steady(op, params, vibration_duration_s=0.0))
+    findings = tuple(f for f in [model_check(run, params).finding()] if f)
+    return Analysis(run, op, window, tuple(rows), predict_steady(op, params, vibration_duration_s=0.0), findings)
 
 
 def longest_hold(run: RecordedRun) -> Hold:

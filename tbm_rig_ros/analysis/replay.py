@@ -112,6 +112,12 @@ def accel_rate_hz(run: RecordedRun) -> float | None:
     return next(iter(run.accel.values())).sample_rate_hz if run.accel else None
 
 
+def vibration_parameters(run: RecordedRun, profile_file: ProfileFile | None = None) -> RigParameters:
+    """`run_parameters` for the replays that are compared with the run's accelerometers: at their
+    sample rate (`accel_rate_hz`; the model's default without one)."""
+    return run_parameters(run, accel_rate_hz(run), profile_file)
+
+
 def dh5980_band(true_mps2: np.ndarray, source_rate_hz: float, sample_rate_hz: float) -> np.ndarray:
     """The DH5980 model with no gain error and no noise: its band filter and decimation only."""
     sensor = Dh5980(Dh5980Config(source_rate_hz=source_rate_hz, sample_rate_hz=sample_rate_hz,

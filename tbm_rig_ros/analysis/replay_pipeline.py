@@ -9,8 +9,8 @@ parameters (the same draws: the samples are the very ones of the serial loop) an
 block to `take`, which it returns at the end. At most `IN_FLIGHT` messages of
 `BLOCKS_PER_MESSAGE` blocks wait in the queue, so memory stays flat.
 
-The worker is started by `forkserver` (never a fork of a process that may hold threads or open
-bags) and is stopped whatever happens here (an exception, Ctrl-C): `Pipeline.close`. An error in
+The worker is started as every worker of the package is (`analysis.workers`: `spawn`, never a
+fork of a process that may hold threads or open bags) and is stopped whatever happens here (an exception, Ctrl-C): `Pipeline.close`. An error in
 the worker is raised here.
 """
 
@@ -21,6 +21,7 @@ import os
 import queue
 from typing import Any, Callable
 
+import tbm_rig_ros.analysis.workers as workers
 from tbm_rig_ros.errors import RigError
 from tbm_rig_ros.model import RigParameters, RigVibration, StateBlock
 from tbm_rig_ros.model.rig import BlockResult
@@ -53,7 +54,7 @@ class Pipeline:
     """``send`` each `StateBlock` in order, then ``finish`` for the worker's `take`; a context manager."""
 
     def __init__(self, params: RigParameters, dynamics: bool, take: Callable[[BlockResult], Any]) -> None:
-        context = multiprocessing.get_context("forkserver")
+        context = workers.context()
         self._inbox = context.Queue(IN_FLIGHT)
         self._outbox = context.Queue()
         self._process = context.Process(target=_work, args=(params, dynamics, take, self._inbox, self._outbox),

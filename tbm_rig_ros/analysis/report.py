@@ -21,6 +21,7 @@ def analysis_text(analysis: Analysis) -> str:
              f"{op.radial_load_n:.0f} N, {op.speed_rpm:.1f} rpm, {op.interference_um:.1f} µm",
              f"model: RigModel ({analysis.run.custom_data.get('model_profile', 'physical')} profile) replay of "
              "the recorded PLC history (seed differs from the run); acceleration in the DH5980 band",
+             *analysis.findings,
              *([f"incomplete bag: {analysis.run.stopped.describe()}"] if analysis.run.stopped else []),
              "",
              text_table(ROW_COLUMNS, [[r.quantity, r.unit, fmt(r.measured), fmt(r.model), fmt(r.difference, 3),

@@ -23,6 +23,7 @@ import tbm_rig_ros.analysis.nonlinear as nonlinear
 import tbm_rig_ros.analysis.spectra as spectra
 from tbm_rig_ros.analysis.hold_signals import ORDERS, OrderBase
 from tbm_rig_ros.analysis.replay import dh5980_band
+from tbm_rig_ros.analysis.workers import WorkerPool
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig, Solver, simulate
 from tbm_rig_ros.model.dynamics.lyapunov import LyapunovResult, bearing_lyapunov
@@ -212,7 +213,8 @@ def _phase_figure(speed: float, result, by_pass: np.ndarray) -> Figure:
 
 
 def vibration(rig: RigParameters, seeds: tuple[int, ...] = SEEDS, duration_s: float = FIG13_DURATION_S,
-              workers: int = 1, prefix: str = "") -> tuple[list[VibrationRow], list[Figure], dict[float, PointStats]]:
+              workers: int | WorkerPool = 1, prefix: str = ""
+              ) -> tuple[list[VibrationRow], list[Figure], dict[float, PointStats]]:
     """Fig. 13 per interference over the seeds; figures (names start with ``prefix``) of the first
     seed's time signal and spectra (X and Y)."""
     rows, stats, spectra_curves, time_curves = [], {}, [], []

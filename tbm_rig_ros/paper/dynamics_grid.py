@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from tbm_rig_ros.analysis.hold_signals import DEFAULT_ORDER_BASES, ORDERS, OrderBase
+from tbm_rig_ros.analysis.workers import WorkerPool
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig, Solver
 from tbm_rig_ros.paper.dynamics_figures import (LYAPUNOV_RECORD_S, bearing_exponent, motion_class,
@@ -44,7 +45,7 @@ def _sensor(stats: SensorStats, speed_rpm: float) -> dict[str, Any]:
 
 
 def grid_point(rig: RigParameters, speed_rpm: float, interference_um: float, seeds: tuple[int, ...],
-               duration_s: float, record_s: float, workers: int) -> dict[str, Any]:
+               duration_s: float, record_s: float, workers: int | WorkerPool) -> dict[str, Any]:
     deterministic = DynamicsConfig(PAPER_VIBRATION_LOAD_N, speed_rpm, interference_um, rig=rig,
                                    include_chipping=False)
     lyap = bearing_exponent(deterministic, record_s)
@@ -64,7 +65,8 @@ def grid_point(rig: RigParameters, speed_rpm: float, interference_um: float, see
 def dynamics_grid(rig: RigParameters, profile: str, speeds=GRID_SPEEDS_RPM, interferences=GRID_INTERFERENCES_UM,
                   seeds: tuple[int, ...] = SEEDS, duration_s: float = DURATION_S,
                   record_s: float = LYAPUNOV_RECORD_S, workers: int = 1) -> dict[str, Any]:
+    """Every point of the grid; one pool of `workers` processes serves them all (`analysis.workers`)."""
+    with WorkerPool(workers) as pool:
+        points = [grid_point(rig, s, um, seeds, duration_s, record_s, pool) for s in speeds for um in interferences]
     return {"profile": profile, "load_n": PAPER_VIBRATION_LOAD_N, "seeds": list(seeds), "duration_s": duration_s,
-            "orders": ORDER_DEFINITIONS, "band": "DH5980 nominal band, first 2 s dropped",
-            "points": [grid_point(rig, s, um, seeds, duration_s, record_s, workers)
-                       for s in speeds for um in interferences]}
+            "orders": ORDER_DEFINITIONS, "band": "DH5980 nominal band, first 2 s dropped", "points": points}

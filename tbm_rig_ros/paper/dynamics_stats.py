@@ -13,20 +13,19 @@ stands above its floor by more than ``BAND_SD`` combined sd.
 from __future__ import annotations
 
 import math
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, TypeVar
+from typing import Mapping
 
 import numpy as np
 
 import tbm_rig_ros.analysis.spectra as spectra
 from tbm_rig_ros.analysis.hold_signals import DEFAULT_ORDER_BASES, ORDERS, OrderBase
 from tbm_rig_ros.analysis.replay import dh5980_band
+from tbm_rig_ros.analysis.workers import WorkerPool, parallel_map
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig, Solver, simulate
 from tbm_rig_ros.paper.errors import PaperError
 
-T = TypeVar("T")
 SEEDS = tuple(range(8))
 SETTLE_S = 2.0
 DURATION_S = 20.0
@@ -88,14 +87,6 @@ class PointStats:
         return base.frequency_hz(self.speed_rpm)
 
 
-def parallel_map(function: Callable[[Any], T], jobs: list, workers: int) -> list[T]:
-    """``[function(j) for j in jobs]``, in ``workers`` processes when > 1 (same results, same order)."""
-    if workers > 1 and len(jobs) > 1:
-        with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-            return list(pool.map(function, jobs))
-    return [function(j) for j in jobs]
-
-
 def realisation_metrics(result, settle_s: float = SETTLE_S) -> dict[str, dict]:
     """Peak, RMS and orders of each sensor of one simulation (DH5980 band, settled part)."""
     fs = result.sample_rate_hz
@@ -122,8 +113,9 @@ def _one(args) -> dict[str, dict]:
 
 def point_statistics(rig: RigParameters, load_n: float, speed_rpm: float, interference_um: float,
                      seeds: tuple[int, ...] = SEEDS, duration_s: float = DURATION_S,
-                     workers: int = 1) -> PointStats:
-    """Every sensor's peak, RMS and orders over the seeds (``workers`` > 1: in parallel processes)."""
+                     workers: int | WorkerPool = 1) -> PointStats:
+    """Every sensor's peak, RMS and orders over the seeds (``workers`` > 1 or an open pool: in
+    worker processes, `analysis.workers`)."""
     if len(seeds) < 2 or duration_s <= SETTLE_S + 1.0:
         raise PaperError(f"need >= 2 seeds and duration_s > {SETTLE_S + 1.0:g} s, got {len(seeds)} seeds, "
                          f"{duration_s!r} s")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from tbm_rig_ros.analysis.hold_signals import DEFAULT_ORDER_BASES, ORDERS, OrderBase
+from tbm_rig_ros.analysis.workers import WorkerPool
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig
 from tbm_rig_ros.paper.dynamics_figures import (FIG12_INTERFERENCE_UM, FIG12_SPEEDS_RPM, FIG13_DURATION_S,
@@ -104,12 +105,15 @@ def model_dynamics(rigs: dict[str, RigParameters], seeds: tuple[int, ...] = SEED
                    duration_s: float = FIG13_DURATION_S, workers: int = 2
                    ) -> tuple[list[PaperRow], list[Figure], list[str]]:
     """Rows, figures and findings of the model's dynamics at the paper's cases, per profile (name ->
-    parameters); the bearing exponent of the first (the bearing-path factor does not enter it)."""
+    parameters); the bearing exponent of the first (the bearing-path factor does not enter it).
+    One pool of `workers` processes serves every profile and interference (`analysis.workers`)."""
     rows: list[PaperRow] = []
     figures: list[Figure] = []
     findings: list[str] = []
-    for profile, rig in rigs.items():
-        _, figs, stats = vibration(rig, seeds, duration_s, workers, prefix=f"model_{profile}_")
+    with WorkerPool(workers) as pool:
+        points = {profile: vibration(rig, seeds, duration_s, pool, prefix=f"model_{profile}_")[1:]
+                  for profile, rig in rigs.items()}
+    for profile, (figs, stats) in points.items():
         rows += [r for um, point in stats.items() for sensor, st in point.sensors.items()
                  for r in _sensor_rows(profile, um, sensor, st)]
         figures += figs

@@ -4,7 +4,7 @@ A replay steps the rig model through a bag's PLC history (`analysis.replay.repla
 needs five of them for the paper's three bags (temperature with and without the fit, vibration as
 recorded and without fit and thermal displacement, the sweep as recorded), each a serial loop of
 tens of thousands of model steps and independent of the others. They run as one batch in
-`workers` processes; a worker gets the bag's run without its accelerometer blocks (the replay
+`workers` processes (`analysis.workers`); a worker gets the bag's run without its accelerometer blocks (the replay
 reads the PLC history and the first probe reading only).
 
 A replay whose vibration would not fit the memory budget (issue 17: an hour at 20 kHz is 576 MB
@@ -26,8 +26,8 @@ from tbm_rig_ros.analysis.holds import Hold
 from tbm_rig_ros.analysis.recorded import RecordedRun
 from tbm_rig_ros.analysis.replay import ModelReplay, ReplayVariant, replay
 from tbm_rig_ros.analysis.streaming import Float64Spill, MemoryBudget
+from tbm_rig_ros.analysis.workers import parallel_map
 from tbm_rig_ros.model import ModelInputError, RigParameters
-from tbm_rig_ros.paper.dynamics_stats import parallel_map
 from tbm_rig_ros.paper.hold_results import HoldResult, summarise
 from tbm_rig_ros.sensors import Dh5980, Dh5980Config
 

@@ -15,16 +15,18 @@ replay whose vibration would not fit is reduced to per-hold results in its worke
 (`paper.replays.StreamedHolds`). Several bags are read and summarised in worker processes on both
 cores (`_summaries`); each worker returns a `BagSummary` without samples (the accelerometer spill
 file cannot cross processes), with the measured per-hold results the sections read.
+
+Each section is a function of the summaries and the replays that returns a `Section` value (rows,
+figures, findings, what it could not compare); the `PaperReport` is those values joined once, in
+order. Each bag's model is derived once, in its worker (`BagModel`), and passed to every section.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-import multiprocessing
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Sequence
@@ -38,9 +40,12 @@ import tbm_rig_ros.paper.vibration as vib
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.holds import Hold, find_holds
 from tbm_rig_ros.analysis.recorded import RecordedRun, load_run
+from tbm_rig_ros.analysis.recorded_model import model_check
 from tbm_rig_ros.analysis.replay import (AS_RECORDED, WITHOUT_FIT_AND_THERMAL, WITHOUT_INTERFERENCE, ModelReplay,
-                                         accel_rate_hz, run_parameters, uses_dynamics)
+                                         run_parameters, uses_dynamics, vibration_parameters)
 from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET, MEMORY_MB_RANGE, MemoryBudget
+from tbm_rig_ros.analysis.workers import WorkerPool
+from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.paper.hold_results import HoldResult, cut_note, of_signal, summarise
 from tbm_rig_ros.paper.replays import (HoldReplay, ReplayFailure, ReplayJob, StreamedHolds, job, run_replays,
                                        vibration_samples)
@@ -66,11 +71,28 @@ BAG_WORKERS = 2     # at most this many processes read and summarise bags (and n
 
 
 @dataclass(frozen=True)
+class BagModel:
+    """The model a bag was simulated with (`analysis.replay.run_parameters`), derived once per bag."""
+
+    params: RigParameters
+    """At the model's own sample rate: the thermal replays, Fig. 10, the sweep's deterministic rows."""
+    vibration_params: RigParameters
+    """At the accelerometers' rate (`replay.vibration_parameters`): the vibration replays, model dynamics."""
+    dynamics: bool
+    """The dynamics vibration model (`replay.uses_dynamics`), else the excitation model."""
+
+    @classmethod
+    def of(cls, run: RecordedRun) -> BagModel:
+        return cls(run_parameters(run), vibration_parameters(run), uses_dynamics(run))
+
+
+@dataclass(frozen=True)
 class BagSummary:
     run: RecordedRun
     name: str
     holds: tuple[Hold, ...]
     roles: tuple[str, ...]
+    model: BagModel
     measured: dict[tuple[str, int], HoldResult | None] = field(default_factory=dict)
     """(accelerometer topic, index in `holds`) → the measured hold's result, for the holds the
     bag's sections read; `run.accel` keeps each series' blocks but no samples."""
@@ -81,15 +103,32 @@ class BagSummary:
         return (int(stamps[-1]) - int(stamps[0])) / 1e9
 
 
-@dataclass
+@dataclass(frozen=True)
+class Section:
+    """One part of the report, computed as a value: its rows, figures, findings and what it could
+    not compare; `PaperReport` is these parts joined in order (`joined`)."""
+
+    rows: tuple[PaperRow, ...] = ()
+    figures: tuple[Figure, ...] = ()
+    findings: tuple[str, ...] = ()
+    not_compared: tuple[str, ...] = ()
+
+
+def joined(parts: Sequence[Section]) -> Section:
+    """The parts one after another, field by field."""
+    return Section(tuple(r for p in parts for r in p.rows), tuple(f for p in parts for f in p.figures),
+                   tuple(f for p in parts for f in p.findings), tuple(n for p in parts for n in p.not_compared))
+
+
+@dataclass(frozen=True)
 class PaperReport:
-    bags: list[BagSummary]
-    rows: list[PaperRow] = field(default_factory=list)
-    figures: list[Figure] = field(default_factory=list)
-    not_compared: list[str] = field(default_factory=list)
-    findings: list[str] = field(default_factory=list)
+    bags: tuple[BagSummary, ...]
+    rows: tuple[PaperRow, ...] = ()
+    figures: tuple[Figure, ...] = ()
+    not_compared: tuple[str, ...] = ()
+    findings: tuple[str, ...] = ()
     order_bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES
-    paths: list[Path] = field(default_factory=list)
+    paths: tuple[Path, ...] = ()
 
 
 def _load(path: Path) -> tuple[RecordedRun, str, tuple[Hold, ...]]:
@@ -119,8 +158,9 @@ def summarise_bag(path: Path, budget: MemoryBudget = DEFAULT_BUDGET,
 
 
 def _summarise(task: _BagTask) -> tuple[BagSummary, float]:
-    """(the bag's summary without samples, seconds): read, holds found, the measured holds of its
-    sections reduced to `HoldResult`s (a worker process's job: all of it picklable)."""
+    """(the bag's summary without samples, seconds): read, holds found, its model derived, the
+    measured holds of its sections reduced to `HoldResult`s (a worker process's job: all of it
+    picklable)."""
     began = time.perf_counter()
     run, name, holds = _load(task.path)
     roles = _roles(run, holds)
@@ -133,7 +173,7 @@ def _summarise(task: _BagTask) -> tuple[BagSummary, float]:
             measured[(topic, i)] = summarise(hs.measured_source(acc, holds[i]), load, holds[i].speed_rpm,
                                              task.bases, task.budget, topic == stability_topic)
     lean = dataclasses.replace(run, accel={t: _without_samples(a) for t, a in run.accel.items()})
-    return BagSummary(lean, name, holds, roles, measured), time.perf_counter() - began
+    return BagSummary(lean, name, holds, roles, BagModel.of(run), measured), time.perf_counter() - began
 
 
 def _without_samples(acc):
@@ -164,29 +204,18 @@ def bag_workers(bags: int, budget: MemoryBudget) -> int:
 
 
 def _summaries(bags: Sequence[Path], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...],
-               say: Progress) -> list[BagSummary]:
+               say: Progress) -> tuple[BagSummary, ...]:
     """Every bag summarised, in the given order; in worker processes when there are several
-    (each with its share of the budget), one progress line per bag as it finishes."""
+    (`analysis.workers`, each with its share of the budget), one progress line per bag as it finishes."""
     workers = bag_workers(len(bags), budget)
     share = dataclasses.replace(budget, memory_mb=budget.memory_mb // workers)
     tasks = [_BagTask(Path(p), share, bases) for p in bags]
-    report = lambda done, task, seconds: say(  # noqa: E731
-        f"bag {done}/{len(bags)} {task.path}: {_bag_mb(task.path):.1f} MB in {seconds:.1f} s")
-    if workers == 1:
-        out = []
-        for done, task in enumerate(tasks, 1):
-            summary, seconds = _summarise(task)
-            report(done, task, seconds)
-            out.append(summary)
-        return out
     results: dict[int, BagSummary] = {}
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {pool.submit(_summarise, task): k for k, task in enumerate(tasks)}
-        for done, future in enumerate(as_completed(futures), 1):
-            summary, seconds = future.result()
-            results[futures[future]] = summary
-            report(done, tasks[futures[future]], seconds)
-    return [results[k] for k in range(len(tasks))]
+    with WorkerPool(workers) as pool:
+        for done, (k, (summary, seconds)) in enumerate(pool.completed(_summarise, tasks), 1):
+            results[k] = summary
+            say(f"bag {done}/{len(bags)} {tasks[k].path}: {_bag_mb(tasks[k].path):.1f} MB in {seconds:.1f} s")
+    return tuple(results[k] for k in range(len(tasks)))
 
 
 def _roles(run: RecordedRun, holds: tuple[Hold, ...]) -> tuple[str, ...]:
@@ -214,21 +243,21 @@ def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress |
     say = progress or (lambda _msg: None)
     if not bags:
         raise AnalysisError("no bag given")
-    summaries = _summaries(bags, budget, tuple(order_bases), say)
-    report = PaperReport(summaries, order_bases=tuple(order_bases))
-    report.findings += [f"{b.name}: {b.run.stopped.describe()}" for b in summaries if b.run.stopped]
-    report.rows += _data_rows(summaries)
-    jobs = _replay_jobs(summaries, budget, tuple(order_bases))
+    bases = tuple(order_bases)
+    summaries = _summaries(bags, budget, bases, say)
+    jobs = _replay_jobs(summaries, budget, bases)
     say(f"{len(jobs)} model replays in {REPLAY_WORKERS} processes: "
         + ", ".join(f"{j.key[0]} {j.key[1]} ({j.variant.label}{', per hold' if j.streamed else ''})" for j in jobs))
     replays = run_replays(jobs, REPLAY_WORKERS)
-    _temperature(report, [b for b in summaries if "temperature" in b.roles], replays)
-    _vibration(report, [b for b in summaries if "vibration" in b.roles], replays, budget)
-    _sweep(report, [b for b in summaries if "sweep" in b.roles], replays, budget)
+    with_role = {role: [b for b in summaries if role in b.roles] for role in ("temperature", "vibration", "sweep")}
+    parts = [_bags_section(summaries), _temperature(with_role["temperature"], replays),
+             _vibration(with_role["vibration"], replays, budget, bases),
+             _sweep(with_role["sweep"], replays, budget, bases)]
     if model_dynamics is not None and any(b.run.accel for b in summaries):
-        _model_dynamics(report, next(b for b in summaries if b.run.accel), model_dynamics, say)
-    report.paths = write_report(report, Path(out_dir))
-    return report
+        parts.append(_model_dynamics(next(b for b in summaries if b.run.accel), model_dynamics, say))
+    whole = joined(parts)
+    report = PaperReport(summaries, whole.rows, whole.figures, whole.not_compared, whole.findings, bases)
+    return dataclasses.replace(report, paths=tuple(write_report(report, Path(out_dir))))
 
 
 def _bag_mb(path: Path) -> float:
@@ -239,22 +268,20 @@ def _bag_mb(path: Path) -> float:
 Replays = dict  # (bag name, section) → {variant label → ModelReplay | ReplayFailure}
 
 
-def _replay_jobs(bags: list[BagSummary], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...]) -> list[ReplayJob]:
+def _replay_jobs(bags: Sequence[BagSummary], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...]) -> list[ReplayJob]:
     """Every replay the three sections will read, longest first (the batch ends sooner); those
     whose vibration does not fit the budget beside the others reduced to per-hold results."""
     jobs = []
     for b in bags:
         if "temperature" in b.roles:
-            params = run_parameters(b.run)
-            jobs += [job((b.name, "temperature"), b.run, params, b.holds[-1].end_ns, v, vibration=False)
+            jobs += [job((b.name, "temperature"), b.run, b.model.params, b.holds[-1].end_ns, v, vibration=False)
                      for v in (AS_RECORDED, WITHOUT_INTERFERENCE)]
         for section, variants, holds in (("vibration", (AS_RECORDED, WITHOUT_FIT_AND_THERMAL),
                                           [h for h in b.holds if vib.is_paper_point(h)]),
                                          ("sweep", (AS_RECORDED,), list(b.holds))):
             if section in b.roles and holds:
-                params = run_parameters(b.run, accel_rate_hz(b.run))
-                jobs += [job((b.name, section), b.run, params, holds[-1].end_ns, v, vibration=True,
-                             dynamics=uses_dynamics(b.run)) for v in variants]
+                jobs += [job((b.name, section), b.run, b.model.vibration_params, holds[-1].end_ns, v, vibration=True,
+                             dynamics=b.model.dynamics) for v in variants]
     jobs = _streamed_where_needed(jobs, {b.name: b for b in bags}, budget, bases)
     return sorted(jobs, key=lambda j: -j.run.plc.stamps_ns.size)
 
@@ -279,7 +306,15 @@ def _streamed_where_needed(jobs: list[ReplayJob], bags: dict[str, BagSummary], b
     return out
 
 
-def _data_rows(bags: list[BagSummary]) -> list[PaperRow]:
+def _bags_section(bags: Sequence[BagSummary]) -> Section:
+    """What every bag says of itself: where an incomplete one stopped, whether its model is the
+    replay's (`analysis.recorded_model`), and its topics' gaps."""
+    stopped = [f"{b.name}: {b.run.stopped.describe()}" for b in bags if b.run.stopped]
+    models = [f"{b.name}: {line}" for b in bags if (line := model_check(b.run, b.model.params).finding())]
+    return Section(rows=tuple(_data_rows(bags)), findings=tuple(stopped + models))
+
+
+def _data_rows(bags: Sequence[BagSummary]) -> list[PaperRow]:
     rows = []
     for b in bags:
         for s in b.run.stats.values():
@@ -292,82 +327,90 @@ def _data_rows(bags: list[BagSummary]) -> list[PaperRow]:
     return rows
 
 
-def _temperature(report: PaperReport, bags: list[BagSummary], replays: Replays) -> None:
+def _temperature(bags: list[BagSummary], replays: Replays) -> Section:
     if not bags:
-        report.not_compared.append("temperature test (Figs 9, 10, 15, 16): no bag with a body probe and "
-                                   "holds at several loads (or without accelerometers)")
-        return
-    curves = []
-    for b in bags:
-        done = replays[(b.name, "temperature")]
-        thermal_replays = [done[v.label] for v in (AS_RECORDED, WITHOUT_INTERFERENCE)]
-        failed = [r.message for r in thermal_replays if isinstance(r, ReplayFailure)]
-        if failed:
-            report.not_compared.append(f"{b.name}: the thermal replays could not be run: {failed[0]}")
-            continue
-        probe = next(iter(b.run.temperature.values()))
-        for h in b.holds:
-            curve = thermal.load_curve(b.name, h, probe, thermal_replays)
-            if curve is None:
-                report.not_compared.append(f"{b.name}: hold {h.label}: fewer than 3 probe readings")
-                continue
-            curves.append(curve)
-            report.rows += thermal.curve_rows(curve)
+        return Section(not_compared=("temperature test (Figs 9, 10, 15, 16): no bag with a body probe and "
+                                     "holds at several loads (or without accelerometers)",))
+    parts = [_thermal_curves(b, replays) for b in bags]
+    curves = [c for _, found in parts for c in found]
+    findings = []
     if curves and all(thermal.variants_equal(c) for c in curves):
-        report.findings.append("temperature: the model's replays with and without interference fit give the same "
-                               "temperatures (its heat sources do not depend on the interference); the paper's "
-                               f"Figs 15/16 show a difference ({PAPER_THERMAL.max_probe_difference_c:g} vs "
-                               f"{PAPER_THERMAL.max_probe_difference_without_fit_c:g} °C)")
+        findings.append("temperature: the model's replays with and without interference fit give the same "
+                        "temperatures (its heat sources do not depend on the interference); the paper's "
+                        f"Figs 15/16 show a difference ({PAPER_THERMAL.max_probe_difference_c:g} vs "
+                        f"{PAPER_THERMAL.max_probe_difference_without_fit_c:g} °C)")
+    summary = Section()
     if curves:
-        report.rows += thermal.summary_rows(curves) + thermal.fig10_rows(curves, run_parameters(bags[0].run))
-        report.figures += thermal.figures(curves)
+        summary = Section(tuple(thermal.summary_rows(curves) + thermal.fig10_rows(curves, bags[0].model.params)),
+                          tuple(thermal.figures(curves)))
+    return joined([section for section, _ in parts] + [Section(findings=tuple(findings)), summary])
 
 
-def _accel_replays(report: PaperReport, b: BagSummary, section: str, replays: Replays) -> dict:
+def _thermal_curves(b: BagSummary, replays: Replays) -> tuple[Section, list[thermal.LoadCurve]]:
+    """The bag's rows per hold and its load curves (none when a thermal replay failed)."""
+    done = replays[(b.name, "temperature")]
+    thermal_replays = [done[v.label] for v in (AS_RECORDED, WITHOUT_INTERFERENCE)]
+    failed = [r.message for r in thermal_replays if isinstance(r, ReplayFailure)]
+    if failed:
+        return Section(not_compared=(f"{b.name}: the thermal replays could not be run: {failed[0]}",)), []
+    probe = next(iter(b.run.temperature.values()))
+    rows, missing, curves = [], [], []
+    for h in b.holds:
+        curve = thermal.load_curve(b.name, h, probe, thermal_replays)
+        if curve is None:
+            missing.append(f"{b.name}: hold {h.label}: fewer than 3 probe readings")
+            continue
+        curves.append(curve)
+        rows += thermal.curve_rows(curve)
+    return Section(rows=tuple(rows), not_compared=tuple(missing)), curves
+
+
+def _accel_replays(b: BagSummary, section: str, replays: Replays) -> tuple[dict, Section]:
     """Replays by variant label; a variant the model could not run is reported and left out."""
-    out = {}
-    model = "dynamics" if uses_dynamics(b.run) else "excitation"
+    out, failed = {}, []
+    model = "dynamics" if b.model.dynamics else "excitation"
     for label, result in replays.get((b.name, section), {}).items():
         if isinstance(result, ReplayFailure):
-            report.not_compared.append(f"{b.name}: the {label} could not be run ({model} vibration model): "
-                                       f"{result.message}")
+            failed.append(f"{b.name}: the {label} could not be run ({model} vibration model): {result.message}")
         else:
             out[label] = result
-    return out
+    return out, Section(not_compared=tuple(failed))
 
 
-def _vibration(report: PaperReport, bags: list[BagSummary], replays: Replays, budget: MemoryBudget) -> None:
-    cases = []
+def _vibration(bags: list[BagSummary], replays: Replays, budget: MemoryBudget,
+               bases: tuple[hs.OrderBase, ...]) -> Section:
+    cases, parts = [], []
     for b in bags:
         holds = [i for i, h in enumerate(b.holds) if vib.is_paper_point(h)]
-        done = _accel_replays(report, b, "vibration", replays)
-        cases += _cases(report, b, holds, done, budget) if done else []
-    for case in cases:
-        report.rows += vib.case_rows(case, report.order_bases)
-    worst = vib.max_error_row(report.rows)
-    report.rows += [worst] if worst else []
-    report.figures += vib.figures(cases)
-    if not cases:
-        report.not_compared.append("vibration test (Figs 13, 17): no accelerometer holds at 5000 N, 20 rpm "
-                                   "in a bag that is not a speed sweep")
+        done, failed = _accel_replays(b, "vibration", replays)
+        found, said = _cases(b, holds, done, budget, bases) if done else ([], Section())
+        cases += found
+        parts += [failed, said]
+    rows = [r for case in cases for r in vib.case_rows(case, bases)]
+    worst = vib.max_error_row(rows)
+    missing = () if cases else ("vibration test (Figs 13, 17): no accelerometer holds at 5000 N, 20 rpm "
+                                "in a bag that is not a speed sweep",)
+    return joined(parts + [Section(tuple(rows + ([worst] if worst else [])), tuple(vib.figures(cases)),
+                                   not_compared=missing)])
 
 
-def _cases(report: PaperReport, b: BagSummary, holds: list[int], replays, budget: MemoryBudget,
-           stability_topic: str | None = None) -> list[vib.VibrationCase]:
-    """The cases of hold indices `holds`: the bag's measured results beside the replays'."""
-    cases = []
+def _cases(b: BagSummary, holds: list[int], replays, budget: MemoryBudget, bases: tuple[hs.OrderBase, ...],
+           stability_topic: str | None = None) -> tuple[list[vib.VibrationCase], Section]:
+    """The cases of hold indices `holds`: the bag's measured results beside the replays'; with the
+    holds that had no samples, and the findings of the holds cut to the memory budget."""
+    cases, missing, cut = [], [], []
     for i in holds:
         h = b.holds[i]
         for topic, acc in b.run.accel.items():
             meas = b.measured.get((topic, i))
-            model = {k: _model_result(r, acc.mount, i, h, report.order_bases, topic == stability_topic)
+            model = {k: _model_result(r, acc.mount, i, h, bases, topic == stability_topic)
                      for k, r in replays.items()}
             if meas is None or any(m is None for m in model.values()):
-                report.not_compared.append(f"{b.name}: {topic}, hold {h.label}: no samples in the window")
+                missing.append(f"{b.name}: {topic}, hold {h.label}: no samples in the window")
                 continue
             cases.append(vib.VibrationCase(b.name, h, topic, acc.mount, meas, model))
-            _say_if_cut(report, cases[-1], budget)
-    return cases
+            cut += _cut_finding(cases[-1], budget)
+    return cases, Section(findings=tuple(cut), not_compared=tuple(missing))
 
 
 def _model_result(replay: ModelReplay | HoldReplay, mount: str, index: int, hold: Hold,
@@ -378,46 +421,51 @@ def _model_result(replay: ModelReplay | HoldReplay, mount: str, index: int, hold
     return None if signal is None else of_signal(signal, hold.speed_rpm, bases, with_stability)
 
 
-def _say_if_cut(report: PaperReport, case: vib.VibrationCase, budget: MemoryBudget) -> None:
+def _cut_finding(case: vib.VibrationCase, budget: MemoryBudget) -> list[str]:
+    """The finding of a case whose figures and stability were cut to the budget (none if not cut)."""
     cut = [r for r in case.results() if r.cut]
-    if cut:
-        report.findings.append(
-            f"{case.bag}: {case.topic}, hold {case.hold.label}: {case.measured.samples / case.measured.sample_rate_hz:.0f} s "
+    if not cut:
+        return []
+    return [f"{case.bag}: {case.topic}, hold {case.hold.label}: {case.measured.samples / case.measured.sample_rate_hz:.0f} s "
             f"of signal exceed the memory budget ({budget.memory_mb} MiB): peak, RMS and orders are streamed over the "
             f"whole hold; its spectrum figure and its phase trajectory, Poincaré section and Lyapunov exponent use "
-            f"the first {min(r.bounded_s for r in cut):.0f} s only")
+            f"the first {min(r.bounded_s for r in cut):.0f} s only"]
 
 
-def _sweep(report: PaperReport, bags: list[BagSummary], replays: Replays, budget: MemoryBudget) -> None:
+def _sweep(bags: list[BagSummary], replays: Replays, budget: MemoryBudget, bases: tuple[hs.OrderBase, ...]) -> Section:
     if not bags:
-        report.not_compared.append("speed sweep (Fig. 12): no bag with accelerometers and holds at several speeds")
-        return
+        return Section(not_compared=("speed sweep (Fig. 12): no bag with accelerometers and holds at several speeds",))
+    parts = []
     for b in bags:
-        done = _accel_replays(report, b, "sweep", replays)
-        if not done:
-            continue
-        topic = sweep_topic(b.run)
-        for case in _cases(report, b, list(range(len(b.holds))), done, budget, stability_topic=topic):
-            report.rows += vib.case_rows(case, report.order_bases, section="sweep")
-            if case.topic != topic:
-                continue
-            model = case.model[AS_RECORDED.label]
-            measured = case.measured.stability
-            report.rows += stab.stability_rows(b.name, case.hold, topic, measured, model.stability)
-            report.rows += stab.deterministic_rows(b.name, case.hold, run_parameters(b.run))
-            report.figures.append(stab.phase_figure(case.hold, topic, measured, model.stability,
-                                                    cut_note([case.measured, model])))
+        done, failed = _accel_replays(b, "sweep", replays)
+        parts.append(failed)
+        if done:
+            topic = sweep_topic(b.run)
+            cases, said = _cases(b, list(range(len(b.holds))), done, budget, bases, stability_topic=topic)
+            parts += [said] + [_sweep_case(b, case, topic, bases) for case in cases]
+    return joined(parts)
 
 
-def _model_dynamics(report: PaperReport, b: BagSummary, options: ModelDynamicsOptions, say: Progress) -> None:
-    from tbm_rig_ros.model.calibration_structure import paper_parameters_structure
+def _sweep_case(b: BagSummary, case: vib.VibrationCase, topic: str, bases: tuple[hs.OrderBase, ...]) -> Section:
+    """A sweep hold's order rows; at the stability topic also its stability rows and phase figure."""
+    rows = vib.case_rows(case, bases, section="sweep")
+    if case.topic != topic:
+        return Section(tuple(rows))
+    model = case.model[AS_RECORDED.label]
+    measured = case.measured.stability
+    rows += stab.stability_rows(b.name, case.hold, topic, measured, model.stability)
+    rows += stab.deterministic_rows(b.name, case.hold, b.model.params)
+    return Section(tuple(rows), (stab.phase_figure(case.hold, topic, measured, model.stability,
+                                                   cut_note([case.measured, model])),))
+
+
+def _model_dynamics(b: BagSummary, options: ModelDynamicsOptions, say: Progress) -> Section:
+    from tbm_rig_ros.model.paper_profile import paper_parameters_structure
     from tbm_rig_ros.paper.model_dynamics import model_dynamics
     say(f"model dynamics at the paper's cases ({len(options.seeds)} chipping seeds of {options.duration_s:g} s per "
         "interference, bearing exponents)")
-    base = run_parameters(b.run, accel_rate_hz(b.run))
+    base = b.model.vibration_params
     profile = b.run.custom_data.get("model_profile", "physical")
     rigs = {profile: base} if profile == "paper" else {profile: base, "paper": paper_parameters_structure(base)}
     rows, figures, findings = model_dynamics(rigs, options.seeds, options.duration_s, options.workers)
-    report.rows += rows
-    report.figures += figures
-    report.findings += findings
+    return Section(tuple(rows), tuple(figures), tuple(findings))

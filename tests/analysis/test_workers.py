@@ -1,0 +1,85 @@
+"""The package's one worker-pool helper (`analysis.workers`): spawned processes, results in order,
+one pool kept across batches, a job's error raised here."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import pytest
+
+from tbm_rig_ros.analysis.errors import AnalysisError
+from tbm_rig_ros.analysis.workers import WorkerPool, context, parallel_map
+
+STATE = {"value": "as imported"}
+"""Changed by a test in this process: a spawned worker imports this module afresh and sees the
+import's value; a forked one would see the change."""
+
+
+def _state(_job: int) -> str:
+    return STATE["value"]
+
+
+def _pid(_job: int) -> int:
+    return os.getpid()
+
+
+def _square_late_first(x: int) -> int:
+    time.sleep(0.5 if x == 0 else 0.0)    # the first job finishes last
+    return x * x
+
+
+def _refuse(x: int) -> int:
+    if x == 1:
+        raise ValueError(f"job {x} refused")
+    return x
+
+
+def test_the_context_spawns():
+    assert context().get_start_method() == "spawn"
+
+
+def test_a_worker_inherits_nothing_of_this_process(monkeypatch):
+    monkeypatch.setitem(STATE, "value", "changed here")
+    with WorkerPool(2) as pool:
+        assert pool.map(_state, [0, 1]) == ["as imported", "as imported"]
+
+
+def test_one_worker_runs_here_without_a_process():
+    with WorkerPool(1) as pool:
+        assert pool.map(_pid, [0, 1, 2]) == [os.getpid()] * 3
+
+
+@pytest.fixture(scope="module")
+def pool():
+    """Two spawned workers shared by the tests below (each start costs seconds: the imports)."""
+    with WorkerPool(2) as shared:
+        yield shared
+
+
+def test_results_keep_the_jobs_order_whatever_finishes_first(pool):
+    assert pool.map(_square_late_first, [0, 1, 2, 3]) == [0, 1, 4, 9]
+    assert sorted(pool.completed(_square_late_first, [0, 1, 2])) == [(0, 0), (1, 1), (2, 4)]
+
+
+def test_one_pool_serves_every_batch(pool):
+    pids = {pid for _ in range(3) for pid in pool.map(_pid, [0, 1])}
+    assert os.getpid() not in pids and 1 <= len(pids) <= 2
+
+
+def test_a_jobs_error_is_raised_here(pool):
+    with pytest.raises(ValueError, match="job 1 refused"):
+        pool.map(_refuse, [0, 1, 2])
+
+
+def test_parallel_map_in_an_open_pool_or_here(pool):
+    assert parallel_map(_square_late_first, [3, 2, 1], pool) == [9, 4, 1]
+    assert parallel_map(_pid, [0, 1], 1) == [os.getpid()] * 2
+    assert parallel_map(_pid, [0], 2) == [os.getpid()]     # one job: no process started for it
+    assert parallel_map(_square_late_first, [], 2) == []
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, True])
+def test_a_pool_needs_at_least_one_worker(workers):
+    with pytest.raises(AnalysisError, match=r"workers: expected an integer >= 1, got " + repr(workers)):
+        WorkerPool(workers)
