@@ -42,9 +42,10 @@ def only_names(values: list[str]) -> list[str]:
 
 
 def run(args) -> int:
-    from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
+    from tbm_rig_ros.experiment.run import DEFAULT_GRAPH, with_model_record
     from tbm_rig_ros.launch import load_graph, run_graph
     graph, lines = prepare(load_graph(args.graph or DEFAULT_GRAPH), args)  # GraphError, UsageError: exit 2
+    graph = with_model_record(graph)
     if lines:
         print("\n".join(f"[up] {line}" for line in lines), flush=True)
     return run_graph(graph)

@@ -24,6 +24,7 @@ from tbm_rig_ros.launch.graph import GraphSpec, load_graph
 from tbm_rig_ros.launch.launcher import Launcher
 from tbm_rig_ros.launch.run import failed_recorders
 from tbm_rig_ros.launch.split import start_gate
+from tbm_rig_ros.model.fingerprint import recorded_model, simulator_parameters
 from tbm_rig_ros.model.profiles import Profile
 from tbm_rig_ros.plc import Program, load_program
 
@@ -62,16 +63,47 @@ PLC_LEAD_TICKS = 32  # the PLC ticks up to this many simulator steps ahead (`plc
 
 def prepare_graph(graph: GraphSpec, bag_path: Path, program: Program, profile: Profile,
                   lead_ticks: int = PLC_LEAD_TICKS) -> GraphSpec:
-    """Recorder output and custom data (what the analyser needs to replay the model), the
+    """Recorder output and custom data (what the analyser needs to replay the model, and what made
+    the bag: `model.fingerprint.recorded_model` of the simulator's resolved parameters), the
     simulator held until the conductor releases it, flat out, with the chosen model profile, and
     only the sensors the program reads."""
     graph = select_sensors(graph, program.sensors)
-    vibration = graph.node("bearing_sim").parameters.get("vibration_model", "dynamics")
+    vibration = _simulator_setting(graph.node("bearing_sim"), "vibration_model")
     custom = [f"program={program.name}", f"model_profile={profile.value}", f"vibration_model={vibration}"]
     graph = graph.with_parameters("recorder", {"output": str(bag_path), "custom_data": custom})
     graph = with_plc_lead(graph, lead_ticks)
-    return graph.with_parameters("bearing_sim", {"autostart": False, "real_time_factor": 0.0,
-                                                 "profile": profile.value, **start_gate(graph)})
+    graph = graph.with_parameters("bearing_sim", {"autostart": False, "real_time_factor": 0.0,
+                                                  "profile": profile.value, **start_gate(graph)})
+    return with_model_record(graph)
+
+
+def with_model_record(graph: GraphSpec) -> GraphSpec:
+    """Every recorder's custom data gains what made the bag (`model.fingerprint.recorded_model`:
+    the package version and the hash of the simulator's resolved model), when the graph's
+    simulators (one, or one per rig) all run one model. Used by `experiment` and `up`."""
+    sims = [n for n in graph.nodes if n.module == contract.BEARING_SIM]
+    hashes = {_model_record(sim) for sim in sims}
+    if len(hashes) != 1:
+        return graph
+    record = [f"{key}={value}" for key, value in dict(hashes.pop()).items()]
+    for recorder in [n for n in graph.nodes if n.module == contract.RECORDER]:
+        custom = [c for c in recorder.parameters.get("custom_data", []) if c]
+        given = {c.partition("=")[0] for c in custom}
+        graph = graph.with_parameters(recorder.label, {"custom_data": custom + [
+            pair for pair in record if pair.partition("=")[0] not in given]})
+    return graph
+
+
+def _model_record(sim) -> tuple[tuple[str, str], ...]:
+    params = simulator_parameters(*(_simulator_setting(sim, name)
+                                    for name in ("profile", "profile_file", "structure_file")))
+    return tuple(sorted(recorded_model(params, _simulator_setting(sim, "vibration_model")).items()))
+
+
+def _simulator_setting(sim, name: str) -> str:
+    """The simulator node's parameter `name`: the graph's value, else the node's default."""
+    from tbm_rig_ros.nodes.bearing_sim import SPECS
+    return str(sim.parameters.get(name, next(s.default for s in SPECS if s.name == name)))
 
 
 def with_plc_lead(graph: GraphSpec, ticks: int) -> GraphSpec:

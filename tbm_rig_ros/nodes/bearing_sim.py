@@ -24,6 +24,7 @@ from std_srvs.srv import Trigger
 from tbm_rig_msgs.msg import BearingState, PlcState, VibrationBlock
 
 from tbm_rig_ros.model import OperatingPoint, Profile, RigModel, RigParameters, profile_parameters
+from tbm_rig_ros.model.fingerprint import MODEL_HASH_KEY, model_hash
 from tbm_rig_ros.model.profile_file import check_profile_file, load_profile_file, profile_file_parameters
 from tbm_rig_ros.model.structure import load_structure_file
 from tbm_rig_ros import contract
@@ -130,12 +131,19 @@ class BearingSimNode(Node):
         params = self._profile_parameters(base)
         path = self.params["structure_file"]
         if not path:
+            self._log_model_hash(params)
             return params
         structure = load_structure_file(path)
         self.get_logger().info(f"model: structure file {path} ({len(structure.modes)} modes: "
                                + ", ".join(f"{m.name} {m.natural_frequency_hz:.4g} Hz" for m in structure.modes)
                                + f"; bearing path factor {structure.bearing_path_factor:g}; {structure.provenance})")
-        return dataclasses.replace(params, structure=structure)
+        params = dataclasses.replace(params, structure=structure)
+        self._log_model_hash(params)
+        return params
+
+    def _log_model_hash(self, params: RigParameters) -> None:
+        """The hash `tbm-rig experiment` records in the bag (`model.fingerprint`), for comparison."""
+        self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, self.params['vibration_model'])}")
 
     def _profile_parameters(self, base: RigParameters) -> RigParameters:
         if not self.params["profile_file"]:

@@ -15,6 +15,9 @@ custom data (`recorder.received./topic`, `recorder.written./topic`, `recorder.lo
 `recorder.publishers./topic`), with `recorder.max_unflushed_age_ms`: the longest any message
 waited in memory for its flush, i.e. the data a SIGKILL at the worst moment would have cost.
 
+Custom data. The `custom_data` parameter's pairs, and `tbm-rig-ros.version` (the package version,
+`model.fingerprint`) unless a pair gives it; `tbm-rig experiment` adds the simulator's model hash.
+
 Flushing. A wall-clock timer (every flush_period_sec / FLUSH_TICKS) flushes the bag whenever
 flush_period_sec of wall time has passed since the last flush with data pending, so a SIGKILL
 loses at most ≈ flush_period_sec × (1 + 1/FLUSH_TICKS) of data plus one drain, whatever the
@@ -51,6 +54,7 @@ from rclpy.parameter import Parameter
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.bag import BagError, BagWriter, PartialWrite
+from tbm_rig_ros.model.fingerprint import VERSION_KEY, package_version
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, REPORT_QOS, STATUS_QOS, bag_qos_profiles, rclpy_qos
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.rcl_take import SerializedTaker
@@ -78,7 +82,8 @@ SPECS = [
               "loses (wall s)",
               0.01, 60.0, read_only=True),
     ParamSpec("diagnostics_period_sec", 0.5, "period of /diagnostics (wall s)", 0.05, 60.0),
-    ParamSpec("custom_data", [""], "key=value pairs stored in metadata.yaml", read_only=True),
+    ParamSpec("custom_data", [""], "key=value pairs stored in metadata.yaml (beside tbm-rig-ros.version, "
+              "the recorder's package version, unless given here)", read_only=True),
     ParamSpec("regex", "", "also record topics matching this regular expression",
               check=sel.check_regex, read_only=True),
     ParamSpec("qos_overrides_path", "", "YAML of per-topic QoS (reliability, durability, history, "
@@ -122,7 +127,7 @@ class RecorderNode(Node):
             self.selection = sel.TopicSelection(frozenset(self.wanted), p["all_topics"], p["regex"],
                                                 p["exclude_regex"])
             self.qos_overrides = sel.load_qos_overrides(p["qos_overrides_path"])
-            custom = sel.parse_custom_data(p["custom_data"])
+            custom = {VERSION_KEY: package_version(), **sel.parse_custom_data(p["custom_data"])}
         except sel.SelectionError as exc:
             raise SystemExit(f"recorder: {exc}") from None
         self.output = Path(p["output"].replace("{stamp}", time.strftime("%Y_%m_%d-%H_%M_%S")))

@@ -21,6 +21,11 @@ WINDOW_NS = (7_550_000_000, 11_450_000_000)   # the 5000 N hold, minus 1 s settl
 OPERATING_POINT = (5000.0, 20.0, 30.0)        # N, rpm, µm
 
 # (quantity, unit, measured, model) in the analyser's row order
+# Issue 25 re-recorded the sample bag with today's model (scripts/record_sample_bag.py): the measured column
+# moved (x RMS 0.5138 -> 1.2374, peak 2.9938 -> 5.0909, y RMS 0.6215 -> 0.3568, peak 2.4648 -> 1.6274 m/s²;
+# the probe still reads 20.0 °C; two recordings gave the same numbers) and the gap rows follow the new bag's
+# topic order (the order the recorder discovered the topics in, which differs from one recording to the next);
+# the model column, a replay of the same PLC history, did not move.
 # Issue 13 moved the four accelerometer model values (deliberately): the modes became the rig structure of
 # model/data/rig_structure.yaml (an 18 Hz cutterhead/frame mode that the chipping drives: X RMS 0.486 -> 1.230,
 # peak 2.27 -> 4.94 m/s²), Y is driven by the rolling force and the lateral mode instead of a copy of the normal
@@ -31,13 +36,13 @@ OPERATING_POINT = (5000.0, 20.0, 30.0)        # N, rpm, µm
 # (e.g. x RMS 0.48651 -> 0.48616; the contact-model changes of the same issue may share in that).
 ROWS = [
     ("/rig/sensors/thermo_body/temperature at t=11 s", "°C", 20.0, 20.051258911714484),
-    ("/rig/sensors/dh5980_x/accel RMS", "m/s²", 0.5138225836545176, 1.229829775186311),
-    ("/rig/sensors/dh5980_x/accel peak", "m/s²", 2.993786096572876, 4.94240225131701),
-    ("/rig/sensors/dh5980_y/accel RMS", "m/s²", 0.6215164897203077, 0.36465148208524284),
-    ("/rig/sensors/dh5980_y/accel peak", "m/s²", 2.4647767543792725, 1.7064448627252828),
+    ("/rig/sensors/dh5980_x/accel RMS", "m/s²", 1.2374408655951838, 1.229829775186311),
+    ("/rig/sensors/dh5980_x/accel peak", "m/s²", 5.090865135192871, 4.94240225131701),
+    ("/rig/sensors/dh5980_y/accel RMS", "m/s²", 0.356752008650014, 0.36465148208524284),
+    ("/rig/sensors/dh5980_y/accel peak", "m/s²", 1.6273964643478394, 1.7064448627252828),
 ] + [(f"{topic} sequence gaps", "msgs", 0.0, 0.0) for topic in (
-    "/rig/plc/state", "/clock", "/rig/bearing/state", "/rig/bearing/vibration", "/rig/sensors/dh5980_x/accel",
-    "/rig/sensors/dh5980_y/accel", "/rig/sensors/thermo_body/temperature")]
+    "/rig/plc/state", "/rig/sensors/dh5980_x/accel", "/rig/sensors/thermo_body/temperature",
+    "/rig/sensors/dh5980_y/accel", "/clock", "/rig/bearing/state", "/rig/bearing/vibration")]
 
 # issue 12: SKF friction, CSM rock heat at the hub, body = the probe's node (hub); was 33.828 / 24.222 C / 1246.8 s
 STEADY_ROLLER_C, STEADY_BODY_C, ROLLER_TIME_TO_95_S = 24.73091579467568, 24.46754272708421, 1480.9388277829914

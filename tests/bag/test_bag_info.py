@@ -52,8 +52,9 @@ def test_info_of_a_split_bag_lists_every_file(tmp_path, fake_temperature_cdr):
 def test_info_of_the_sample_bag(capsys):
     assert cli_bag.main(["info", str(SAMPLE)]) == 0
     out = capsys.readouterr().out
-    assert "Files:             bag_0.mcap" in out and "Messages:          2234" in out
-    assert "Topic: /clock | Type: rosgraph_msgs/msg/Clock | Count: 370" in out
+    # issue 25's re-recording: 2234 -> 2398 messages, 370 -> 394 /clock (the PLC ticks ahead: 413 states)
+    assert "Files:             bag_0.mcap" in out and "Messages:          2398" in out
+    assert "Topic: /clock | Type: rosgraph_msgs/msg/Clock | Count: 394" in out
 
 
 def write_wrong_schema(path: Path, encoding: str, text: bytes) -> Path:

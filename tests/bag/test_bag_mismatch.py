@@ -184,11 +184,15 @@ def test_payload_without_cdr_header(tmp_path):
 
 @pytest.fixture()
 def damaged(tmp_path) -> tuple[Path, int]:
-    """A healthy-looking bag whose third chunk fails its CRC: (bag, chunk offset)."""
+    """A healthy-looking bag whose middle chunk fails its CRC: (bag, chunk offset). The middle (of 16
+    chunks; the third before issue 25's re-recording): in today's sample the first messages of the
+    recorded topics share log time 0 over the first three chunks, and reading a topic's first
+    message in log-time order opens every chunk that starts at it."""
     path = write_bag(tmp_path / "d", chunk_size=6000)
     file = next(path.glob("*.mcap"))
     with file.open("rb") as stream:
-        chunk = make_reader(stream).get_summary().chunk_indexes[2]
+        indexes = make_reader(stream).get_summary().chunk_indexes
+        chunk = indexes[len(indexes) // 2]
     data = bytearray(file.read_bytes())
     data[chunk.chunk_start_offset + chunk.chunk_length - 3] ^= 0x10
     file.write_bytes(bytes(data))

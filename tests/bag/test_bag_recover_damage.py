@@ -218,20 +218,24 @@ def test_sample_bag_with_a_damaged_first_chunk(tmp_path, capsys):
 
 
 def test_sample_bag_cut_short_with_a_damaged_first_chunk(tmp_path):
-    """No summary either: metadata.yaml and the installed definitions name every channel."""
+    """No summary either: the data section's Schema/Channel records name every channel. (Today's
+    recorder writes them before the first chunk; in the sample recorded before issue 25 they were
+    inside the damaged first chunk and metadata.yaml stood in, as in
+    test_first_chunk_holding_the_records_is_damaged.)"""
     path = tmp_path / "bag"
     shutil.copytree(SAMPLE, path)
     file = path / "bag_0.mcap"
     everything = read_keys(path)
     layout = chunk_layout(file)
-    cut = layout[40][0] + layout[40][1] // 2
+    middle = len(layout) // 2   # chunk 40 of 74 before issue 25's re-recording; 4 of 9 since (768 KiB chunks)
+    cut = layout[middle][0] + layout[middle][1] // 2
     file.write_bytes(file.read_bytes()[:cut])
     damage_chunk(file, layout[0][0], layout[0][1], "payload")
     report = recover_bag(path)
-    whole = set().union(*(keys for _, _, keys in layout[1:40]))
+    whole = set().union(*(keys for _, _, keys in layout[1:middle]))
     kept = set(read_keys(path))
     assert whole <= kept <= set(everything) - layout[0][2]
-    assert "13 from metadata.yaml" in report.describe()
+    assert "13 from data section" in report.describe()   # 7 channels + 6 schemas
     assert report.files[0].salvaged > 0  # whole records of the cut chunk
     meta = read_metadata(path)
     assert meta.message_count == len(kept) and meta.custom_data["program"]

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from tbm_rig_ros.bag import BagReader, message_definition, read_metadata
+from tbm_rig_ros.model.fingerprint import MODEL_HASH_KEY, VERSION_KEY, model_hash, simulator_parameters
 
 SAMPLE = Path(__file__).parents[2] / "bags" / "sample" / "bag"
 EXPECTED_TYPES = {
@@ -46,3 +47,14 @@ def test_recorded_schema_is_todays_msg_definition(topic):
         type_name = reader.topics[topic].type
     assert recorded == message_definition(type_name)
     assert "MSG: std_msgs/Header" in recorded and "MSG: builtin_interfaces/Time" in recorded
+
+
+def test_the_sample_bag_records_todays_model():
+    """A change of a model parameter without re-recording the sample shows up here: the sample's
+    measurement would no longer be what today's simulator makes (`tbm-rig analyse` says so too)."""
+    custom = read_metadata(SAMPLE).custom_data
+    today = model_hash(simulator_parameters(custom["model_profile"]), custom["vibration_model"])
+    recorded = custom.get(MODEL_HASH_KEY)
+    assert recorded == today, (f"bags/sample/bag records {MODEL_HASH_KEY}={recorded} (tbm_rig_ros "
+                               f"{custom.get(VERSION_KEY)}), today's model is {today}: run "
+                               "scripts/record_sample_bag.py to re-record the sample bag")

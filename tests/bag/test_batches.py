@@ -76,7 +76,7 @@ def test_batches_of_an_interleaved_bag_equal_its_messages_and_point_into_the_fil
 
 def test_the_committed_sample_bag_reads_the_same_both_ways():
     got, batches = _by_topic_batches(SAMPLE)
-    assert got == _by_topic_messages(SAMPLE) and sum(len(b) for b in batches) == 2234
+    assert got == _by_topic_messages(SAMPLE) and sum(len(b) for b in batches) == 2398  # 2234 before issue 25
 
 
 def test_a_compressed_bag_gives_no_offsets_but_the_same_messages(tmp_path):

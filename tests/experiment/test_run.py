@@ -3,6 +3,7 @@ alone, and every failure of the experiment, the conductor or the launcher is one
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
 
@@ -11,7 +12,12 @@ import pytest
 from tbm_rig_ros import cli
 from tbm_rig_ros.experiment import paper, run
 from tbm_rig_ros.experiment.errors import ConductorError, ExperimentError
-from tbm_rig_ros.launch import GraphSpec, LaunchError, NodeSpec, NodeStartError
+from tbm_rig_ros.launch import GraphSpec, LaunchError, NodeSpec, NodeStartError, load_graph
+from tbm_rig_ros.model import Profile, profile_parameters
+from tbm_rig_ros.model.fingerprint import (MODEL_HASH_KEY, VERSION_KEY, model_hash, package_version,
+                                           simulator_parameters)
+from tbm_rig_ros.model.structure import default_structure, write_structure_file
+from tbm_rig_ros.plc import load_program
 
 
 class RefusingLauncher:
@@ -104,3 +110,47 @@ def test_a_launch_error_is_caught_by_the_paper_run_too(tmp_path: Path, monkeypat
     with pytest.raises(ExperimentError, match="^run 'temperature': cannot start node 'plc'") as caught:
         paper.run_paper(tmp_path, ("temperature",), scale=0.1)
     assert not isinstance(caught.value, LaunchError)
+
+
+@pytest.mark.parametrize("profile", ["physical", "paper"])
+def test_the_bag_is_told_what_made_it(tmp_path: Path, profile: str) -> None:
+    graph = run.prepare_graph(load_graph(run.DEFAULT_GRAPH), tmp_path / "bag", load_program(run.DEFAULT_PROGRAM),
+                              Profile(profile))
+    custom = graph.node("recorder").parameters["custom_data"]
+    assert f"{MODEL_HASH_KEY}={model_hash(profile_parameters(profile), 'dynamics')}" in custom
+    assert f"{VERSION_KEY}={package_version()}" in custom
+
+
+def test_the_recorded_hash_is_of_the_simulators_structure_file(tmp_path: Path) -> None:
+    structure = dataclasses.replace(default_structure(), bearing_path_factor=0.5)
+    path = write_structure_file(structure, tmp_path / "structure.yaml")
+    graph = load_graph(run.DEFAULT_GRAPH).with_parameters("bearing_sim", {"structure_file": str(path)})
+    graph = run.prepare_graph(graph, tmp_path / "bag", load_program(run.DEFAULT_PROGRAM), Profile.PHYSICAL)
+    [recorded] = [c for c in graph.node("recorder").parameters["custom_data"] if c.startswith(MODEL_HASH_KEY)]
+    assert recorded.split("=", 1)[1] == model_hash(dataclasses.replace(simulator_parameters("physical"),
+                                                                       structure=structure), "dynamics")
+
+
+def _recorded(graph: GraphSpec) -> list[str]:
+    return [c for c in graph.node("recorder").parameters.get("custom_data", []) if c.startswith(MODEL_HASH_KEY)]
+
+
+def test_up_graphs_record_their_model_too_one_rig_or_many() -> None:
+    from tbm_rig_ros.launch import many_rigs
+    physical = model_hash(profile_parameters("physical"), "dynamics")   # the simulator's defaults
+    assert _recorded(run.with_model_record(load_graph(run.DEFAULT_GRAPH))) == [f"{MODEL_HASH_KEY}={physical}"]
+    assert _recorded(run.with_model_record(many_rigs(load_graph(run.DEFAULT_GRAPH), 3))) == \
+        [f"{MODEL_HASH_KEY}={physical}"]
+    paper = load_graph(run.DEFAULT_GRAPH).with_parameters("bearing_sim", {"profile": "paper",
+                                                                          "vibration_model": "excitation"})
+    assert _recorded(run.with_model_record(paper)) == \
+        [f"{MODEL_HASH_KEY}={model_hash(profile_parameters('paper'), 'excitation')}"]
+
+
+def test_rigs_of_different_models_record_no_single_hash_and_a_given_one_is_kept() -> None:
+    from tbm_rig_ros.launch import many_rigs
+    rigs = many_rigs(load_graph(run.DEFAULT_GRAPH), 2)
+    mixed = rigs.with_parameters("cutter_02/bearing_sim", {"profile": "paper"})
+    assert _recorded(run.with_model_record(mixed)) == []
+    given = rigs.with_parameters("recorder", {"custom_data": [f"{MODEL_HASH_KEY}=abc"]})
+    assert _recorded(run.with_model_record(given)) == [f"{MODEL_HASH_KEY}=abc"]

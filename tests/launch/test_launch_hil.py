@@ -6,7 +6,7 @@ from typing import Any
 import pytest
 
 from tbm_rig_ros import cli, contract
-from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
+from tbm_rig_ros.experiment.run import DEFAULT_GRAPH, with_model_record
 from tbm_rig_ros.launch import (
     GraphError,
     GraphSpec,
@@ -200,7 +200,7 @@ def test_up_runs_hil_on_the_wall_clock_and_says_so(started, capsys, argv: list[s
 def test_up_without_flags_keeps_sim_time(started, capsys) -> None:
     assert cli.main(["up"]) == 0
 
-    assert started == [load_graph(DEFAULT_GRAPH)]
+    assert started == [with_model_record(load_graph(DEFAULT_GRAPH))]   # plus only what made the bag
     assert capsys.readouterr().out == ""
 
 

@@ -44,10 +44,10 @@ def test_playing_the_sample_into_a_recorder_reproduces_every_message(tmp_path, r
             started = time.monotonic()
             assert player.proc.wait(timeout=PLAY_TIMEOUT_S) == 0, player.output()
             played_s = time.monotonic() - started
-            player.wait_for_line(r"finished: 2234 messages played", timeout_s=5)
+            player.wait_for_line(r"finished: 2398 messages played", timeout_s=5)  # 2234 before issue 25
         assert recorder.stop(timeout_s=30) == 0, recorder.output()
         recorder.wait_for_line(r"bag closed: ", timeout_s=5)
-    # paced by the bag's log times: 18.45 s of rig time at rate 5 take ≈ 3.7 s of wall time
+    # paced by the bag's log times: 19.65 s of rig time at rate 5 take ≈ 3.9 s of wall time
     # (plus up to ≈ 3 s for the final acknowledgements: Fast DDS's heartbeat period)
     assert 0.95 * bag_duration_s / rate <= played_s <= bag_duration_s / rate + 10.0, played_s
     expected, got = payloads(SAMPLE), payloads(recorded)

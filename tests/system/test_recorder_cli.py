@@ -12,6 +12,7 @@ from publishers import FLUSH_BOUND_S, FLUSH_PERIOD_S, publisher, record
 from waiting import wait_until
 
 from tbm_rig_ros.bag import BagError, BagReader, read_metadata, recover_bag
+from tbm_rig_ros.model.fingerprint import VERSION_KEY, package_version
 
 pytestmark = pytest.mark.system
 
@@ -41,7 +42,7 @@ def test_a_topic_appearing_after_start_is_recorded_and_accounted(tmp_path, ros_e
     seqs = sequences(bag, "/late/accel")
     assert len(seqs) >= 20 and seqs == list(range(seqs[0], seqs[0] + len(seqs)))
     custom = read_metadata(bag).custom_data
-    assert custom["rig"] == "A"
+    assert custom["rig"] == "A" and custom[VERSION_KEY] == package_version()   # what made the bag
     assert custom["recorder.received./late/accel"] == str(len(seqs))
     assert custom["recorder.written./late/accel"] == str(len(seqs))
     assert custom["recorder.lost./late/accel"] == "0"
