@@ -67,7 +67,9 @@ class ChildProcess:
             return "\n".join(self.lines)
 
     def stop(self, timeout_s: float = 10.0) -> int:
-        """SIGINT, then SIGKILL to the process group; returns the exit code."""
+        """SIGINT, then (after `timeout_s`) SIGKILL; then SIGKILL to what is left of its process
+        group (its session: a child it started and did not stop, e.g. after the SIGKILL). Returns
+        the exit code."""
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGINT)
             try:
@@ -75,6 +77,10 @@ class ChildProcess:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait()
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass                      # the group is gone: nothing of it is left
         self._reader.join(timeout=5)
         return self.proc.returncode
 

@@ -274,8 +274,10 @@ def assert_stamps_track_the_wall_clock(run) -> tuple[dict[str, float], dict[str,
     """Rig seconds per wall second and max |stamp − receive time| (ms) per simulated topic.
 
     The receive time is when the recorder's callback ran; while it subscribes to the graph's
-    topics it lags by up to ~1 s under load, so the lag is checked from the PLC's start on (the
-    test starts the PLC once the recorder receives every topic) and the rate on the whole bag."""
+    topics it lags by up to ~1 s under load, and the start gate holds each topic's first messages
+    until the recorder subscribes, then sends them in a burst; so the lag and the rate are both
+    checked from the PLC's start on (the test starts the PLC once the recorder receives every
+    topic)."""
     running = run.plc.stamps_ns[run.plc.values["mode"] == PLC_MODE_RUNNING]
     assert running.size > 0, f"no RUNNING PLC state in the bag; modes {set(run.plc.values['mode'])}"
     rates, lags_ms = {}, {}
@@ -284,7 +286,7 @@ def assert_stamps_track_the_wall_clock(run) -> tuple[dict[str, float], dict[str,
         since_start = log_ns >= running[0]
         lags_ms[topic] = float(np.max(np.abs(log_ns - stamps_ns)[since_start])) / 1e6
         assert lags_ms[topic] < STAMP_LAG_MAX_NS / 1e6, topic
-        rates[topic] = rig_seconds_per_wall_second(stamps_ns, log_ns)
+        rates[topic] = rig_seconds_per_wall_second(stamps_ns[since_start], log_ns[since_start])
         assert abs(rates[topic] - 1.0) < RATE_TOLERANCE, (topic, rates[topic])
     stamps_ns, log_ns = stamps_and_log_times(run.path, DEVICE_TOPIC)
     assert np.all(log_ns - stamps_ns >= BLOCK_NS)  # a device sends a block once it is complete
