@@ -16,10 +16,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from tbm_rig_ros import contract
 from tbm_rig_ros.bag import BagError, message_definition
 from tbm_rig_ros.bag.cdr import CdrLayout
 
-ACCEL_BLOCK = "tbm_rig_msgs/msg/AccelBlock"
+ACCEL_BLOCK = contract.TOPICS[contract.ACCEL].type_name
 HEAD_FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "sequence", "sensor_id",
                "sample_rate_hz", "samples_mps2")
 """The fields `parse_accel` reads, in the order `_head_at` gives their indices."""

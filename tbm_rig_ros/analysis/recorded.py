@@ -24,10 +24,10 @@ from tbm_rig_ros.bag.reader import RawMessage
 from tbm_rig_ros.analysis.flat_cdr import FlatLayout
 from tbm_rig_ros.bag.typestore import MessageDecoder, types_from_definition
 
-PLC = "tbm_rig_msgs/msg/PlcState"
-BEARING = "tbm_rig_msgs/msg/BearingState"
+PLC = contract.TOPICS[contract.PLC_STATE].type_name
+BEARING = contract.TOPICS[contract.BEARING_STATE].type_name
 ACCEL = ACCEL_BLOCK
-TEMPERATURE = "sensor_msgs/msg/Temperature"
+TEMPERATURE = contract.TOPICS[contract.TEMPERATURE].type_name
 PLC_FIELDS = ("thrust_n", "speed_rpm", "interference_um", "thrust_setpoint_n", "mode",
               "speed_setpoint_rpm", "program_step")
 DECODED = (PLC, BEARING, ACCEL, TEMPERATURE)
