@@ -52,6 +52,7 @@ STAND_IN = r'''
 import array, signal, sys, threading, time
 import numpy as np
 import rclpy
+import rclpy.duration
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from tbm_rig_msgs.msg import AccelBlock
@@ -87,7 +88,10 @@ while not stop.is_set():
     msg.samples_mps2 = array.array("f", samples.astype(np.float32).tobytes())
     pub.publish(msg)
     published += 1
-print(f"published {published} blocks, sequence 1..{published}", flush=True)
+# as a well-behaved device does: its writer lives until every reader acknowledged its last block
+# (destroyed at once, the blocks still in flight to another host are lost: 7 of 589 once, under load)
+acked = pub.wait_for_all_acked(rclpy.duration.Duration(seconds=5.0))
+print(f"published {published} blocks, sequence 1..{published}" + ("" if acked else " (not all acknowledged)"), flush=True)
 node.destroy_node()
 rclpy.shutdown()
 '''
