@@ -69,7 +69,17 @@ def with_start_gates(graph: GraphSpec, whole: GraphSpec | None = None) -> GraphS
     whole = whole or graph
     if not any(contract.role(n.module).records for n in whole.nodes):
         return graph
-    return dataclasses.replace(graph, nodes=tuple(_gated(node, whole) for node in graph.nodes))
+    return dataclasses.replace(graph, nodes=tuple(_rig_clock(_gated(node, whole), whole) for node in graph.nodes))
+
+
+def _rig_clock(node: NodeSpec, whole: GraphSpec) -> NodeSpec:
+    """A recorder on sim time reads the rig clock itself (`rig_clock`) rather than by rclpy's time
+    source: that /clock reader, made at the node's start and dropped at once, counted as the
+    recorder's /clock subscription and opened the /clock gate before the recorder's own (the soak
+    found /clock's first message published before recording, 2 runs of 30)."""
+    if not contract.role(node.module).records or not _on_sim_time(node, whole) or "rig_clock" in node.parameters:
+        return node
+    return dataclasses.replace(node, parameters={**node.parameters, "use_sim_time": False, "rig_clock": True})
 
 
 def _gated(node: NodeSpec, whole: GraphSpec) -> NodeSpec:

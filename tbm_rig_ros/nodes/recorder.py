@@ -77,6 +77,10 @@ SPECS = [
     ParamSpec("all_topics", False, "record every topic that appears", read_only=True),
     ParamSpec("exclude_regex", "^/(rosout|parameter_events)$", "topics not to record",
               check=lambda v: sel.check_regex(v, "exclude_regex"), read_only=True),
+    ParamSpec("rig_clock", False, "stamp receive times with the rig clock read from /clock, as "
+              "use_sim_time does, but without rclpy's own /clock reader (the launcher sets it, and "
+              "use_sim_time false, in a sim-time graph: that reader, made at start and dropped, "
+              "let a start gate open before the recorder's own /clock subscription)", read_only=True),
     ParamSpec("discovery_period_sec", 0.2, "how often to look for new topics (wall s)", 0.01, 60.0),
     ParamSpec("flush_period_sec", 0.25, "wall time between flushes: bounds the data a SIGKILL "
               "loses (wall s)",
@@ -261,12 +265,14 @@ class RecorderNode(Node):
                                     f"so far): {exc}")
 
     def _own_sim_time(self) -> bool:
-        """In sim time the recorder keeps its own rig clock from the raw /clock messages and turns
-        rclpy's time source off: with that second /clock reader in the same participant, the raw
-        /clock subscription lost messages (153 of 5672 at ≈ 450 /clock per second)."""
-        if not self.get_parameter("use_sim_time").value:
+        """In sim time (`rig_clock`, or use_sim_time) the recorder keeps its own rig clock from the
+        raw /clock messages and turns rclpy's time source off: with that second /clock reader in
+        the same participant, the raw /clock subscription lost messages (153 of 5672 at ≈ 450
+        /clock per second)."""
+        if self.get_parameter("use_sim_time").value:
+            self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
+        elif not self.get_parameter("rig_clock").value:
             return False
-        self.set_parameters([Parameter("use_sim_time", Parameter.Type.BOOL, False)])
         if not self.selection.selected(contract.CLOCK):
             self.create_subscription(Clock, contract.CLOCK, self._on_clock_only, CLOCK_QOS, raw=True)
         return True

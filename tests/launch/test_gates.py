@@ -39,3 +39,14 @@ def test_each_rig_waits_in_its_own_namespace():
     assert got["cutter_02/bearing_sim"] == ["/cutter_02/rig/bearing/state=2:/recorder",
                                             "/cutter_02/rig/bearing/vibration=3:/recorder"]
     assert got["cutter_01/plc"] == ["/cutter_01/rig/plc/state=2:/recorder"]
+
+
+def test_a_recorder_on_sim_time_reads_the_rig_clock_itself():
+    graph = load_graph(DEFAULT_GRAPH)
+    assert graph.parameters["use_sim_time"] is True
+    recorder = with_start_gates(graph).node("recorder").parameters
+    assert recorder["use_sim_time"] is False and recorder["rig_clock"] is True
+    others = [n for n in with_start_gates(graph).nodes if n.name != "recorder"]
+    assert not any("rig_clock" in n.parameters for n in others)
+    wall = graph.with_parameters("recorder", {"use_sim_time": False})
+    assert "rig_clock" not in with_start_gates(wall).node("recorder").parameters

@@ -51,7 +51,11 @@ def test_a_split_keeps_sim_time(rig: GraphSpec) -> None:
         here = split_graph(rig, names, SUBNET).graph
         assert here.parameters == rig.parameters and here.parameters["use_sim_time"] is True
         assert {n.name: _without_gate(n.parameters) for n in here.nodes if n.module != contract.BEARING_SIM} == \
-            {n.name: n.parameters for n in rig.only(names).nodes if n.module != contract.BEARING_SIM}
+            {n.name: n.parameters | (_RIG_CLOCK if n.module == contract.RECORDER else {})
+             for n in rig.only(names).nodes if n.module != contract.BEARING_SIM}
+
+
+_RIG_CLOCK = {"use_sim_time": False, "rig_clock": True}   # a sim-time recorder reads /clock itself
 
 
 def _without_gate(parameters):
