@@ -37,7 +37,8 @@ PACKAGE = "tbm_rig_ros"
 # imports upward. The pure cores (floors 0-4) sit under the ROS side (floors 5-7).
 FLOORS: dict[str, int] = {
     "tbm_rig_ros": 0, "contract": 0,          # leaves: the package __init__ and the topic contract,
-    "errors": 0,                              # and the error root every package's base error subclasses
+    "errors": 0,                              # and the error root every package's base error subclasses,
+    "rig_ranges": 0,                          # and the rig's ranges (the PLC's limits, the model's operating point)
     "model": 1, "bag": 1, "plc": 1,           # cores that stand alone
     "sensors": 2, "transport": 2,
     "analysis": 3,
@@ -52,9 +53,10 @@ MAY_IMPORT: dict[str, set[str]] = {
     "tbm_rig_ros": set(),
     "contract": set(),
     "errors": set(),
-    "model": {"errors"},
+    "rig_ranges": set(),
+    "model": {"errors", "rig_ranges"},
     "bag": {"errors"},
-    "plc": {"errors"},
+    "plc": {"errors", "rig_ranges"},
     "sensors": {"errors", "model"},
     "transport": {"bag", "errors"},
     "analysis": {"bag", "contract", "errors", "model", "sensors"},
@@ -65,7 +67,7 @@ MAY_IMPORT: dict[str, set[str]] = {
     "cli": {"analysis", "bag", "errors", "experiment", "launch", "model", "nodes", "paper", "plc", "transport"},
 }
 
-PURE_CORES = ("contract", "errors", "model", "bag", "transport", "plc", "sensors", "analysis", "paper")
+PURE_CORES = ("contract", "errors", "rig_ranges", "model", "bag", "transport", "plc", "sensors", "analysis", "paper")
 ROS_SIDE = ("nodes", "launch", "experiment", "cli")
 
 # What the pure cores may import besides the standard library (sys.stdlib_module_names) and the project:
@@ -73,6 +75,7 @@ ROS_SIDE = ("nodes", "launch", "experiment", "cli")
 THIRD_PARTY: dict[str, set[str]] = {
     "contract": set(),
     "errors": set(),
+    "rig_ranges": set(),
     "model": {"numpy", "scipy", "yaml", "numba"},      # numba: model/dynamics' compiled integrators
     "bag": {"numpy", "mcap", "rosbags", "yaml", "zlib_ng",
             "lz4", "zstandard"},                        # lz4, zstandard: lazy, for compressed chunks

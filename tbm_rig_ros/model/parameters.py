@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from tbm_rig_ros import rig_ranges as R
+
 from .catalogue import BEARING_32006X, BEARING_STEEL, BearingGeometry, Material
 from .contact import ContactParameters
 from .csm import rock_under_cutter
@@ -33,9 +35,10 @@ class OperatingPoint:
     ambient_temperature_c: float = 20.0
 
     def __post_init__(self) -> None:
-        require_in_range("radial_load_n", self.radial_load_n, 0.0, 8000.0)
-        require_in_range("speed_rpm", self.speed_rpm, 0.0, 40.0)
-        require_in_range("interference_um", self.interference_um, -50.0, 60.0)
+        require_in_range("radial_load_n", self.radial_load_n, 0.0, R.LOAD_MAX_N)
+        require_in_range("speed_rpm", self.speed_rpm, 0.0, R.SPEED_MAX_RPM)
+        require_in_range("interference_um", self.interference_um, R.INTERFERENCE_MIN_UM,
+                         R.INTERFERENCE_MAX_UM)
         require_in_range("ambient_temperature_c", self.ambient_temperature_c, -20.0, 60.0)
 
 

@@ -24,6 +24,8 @@ from typing import TypedDict
 
 import numpy as np
 
+from tbm_rig_ros.rig_ranges import INTERFERENCE_INSTALLED_UM
+
 from .errors import ModelInputError, require_in_range
 from .parameters import OperatingPoint, RigParameters
 from .rig import steady_temperatures_c
@@ -52,9 +54,8 @@ FIG9_STEP_S = 10.0
 STEADY_FRACTION = 0.95
 """'Steady' = the node has covered this fraction of its rise from the cold start."""
 MAX_TIME_STEPS = 100_000
-CURVES_INTERFERENCE_UM = 30.0
-"""The fit of Figs 9-11 (which state none): assumed to be the rig's installed one, the paper's
-optimum of Sec. 3.4 (30 µm)."""
+CURVES_INTERFERENCE_UM = INTERFERENCE_INSTALLED_UM
+"""The fit of Figs 9-11 (which state none): assumed to be the rig's installed one (`rig_ranges`)."""
 
 
 def _frozen(values: Sequence[float] | np.ndarray) -> np.ndarray:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
+from tbm_rig_ros import rig_ranges as R
 from tbm_rig_ros.plc.errors import PlcInputError
 
 
@@ -12,10 +13,10 @@ from tbm_rig_ros.plc.errors import PlcInputError
 class RigLimits:
     """Operating limits of the rig. Loads and speeds may also be zero (unloaded, stopped)."""
 
-    load_min_n: float = 2000.0
-    load_max_n: float = 8000.0
-    speed_min_rpm: float = 10.0
-    speed_max_rpm: float = 40.0
+    load_min_n: float = R.LOAD_MIN_N
+    load_max_n: float = R.LOAD_MAX_N
+    speed_min_rpm: float = R.SPEED_MIN_RPM
+    speed_max_rpm: float = R.SPEED_MAX_RPM
     thrust_pressure_max_mpa: float = 20.0
     clamp_pressure_max_mpa: float = 13.0
     clamp_pressure_for_thrust_mpa: float = 8.0   # rock must be clamped before thrust is applied
@@ -29,11 +30,9 @@ class RigLimits:
     # before 300 °C).
     probe_plausible_min_c: float = -50.0
     probe_plausible_max_c: float = 300.0
-    interference_min_um: float = -50.0
-    interference_max_um: float = 60.0
-    # The fit installed when nothing says otherwise: chosen, the paper's optimum (Sec. 3.4: at
-    # 5000 N "when the bearing interference is 30 μm, the bearing vibration is small").
-    interference_installed_um: float = 30.0
+    interference_min_um: float = R.INTERFERENCE_MIN_UM
+    interference_max_um: float = R.INTERFERENCE_MAX_UM
+    interference_installed_um: float = R.INTERFERENCE_INSTALLED_UM
 
     def check_load(self, field: str, load_n: float) -> float:
         """Return `load_n` as float if it is 0 or within the test-load range, else raise."""
