@@ -39,12 +39,15 @@ def test_every_xfail_is_strict_and_names_what_it_raises():
 XF = "xf" + "ail"  # the planted texts are spelt so that no reader of this file takes them for marks
 
 
-def test_the_xfail_check_catches_a_bare_a_lax_and_an_imperative_xfail():
-    assert xfail_problems("t.py", f"@pytest.mark.{XF}\ndef test(): ...") == ["t.py: bare mark.xfail"]
-    assert xfail_problems("t.py", f"@pytest.mark.{XF}(raises=ValueError)") == ["t.py: xfail(raises=ValueError)"]
-    assert xfail_problems("t.py", f"@pytest.mark.{XF}(strict=True)") == ["t.py: xfail(strict=True)"]
-    assert xfail_problems("t.py", f"    pytest.{XF}(strict=True, raises=X)") == ["t.py: xfail(strict=True, raises=X)"]
-    assert xfail_problems("t.py", f"@pytest.mark.{XF}(strict=True, raises=AssertionError, reason='x')") == []
+STRICT = "strict" + "=True"   # likewise
+
+
+def test_the_expected_failure_check_catches_a_bare_a_lax_and_an_imperative_one():
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}\ndef test(): ...") == [f"t.py: bare mark.{XF}"]
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}(raises=ValueError)") == [f"t.py: {XF}(raises=ValueError)"]
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}({STRICT})") == [f"t.py: {XF}({STRICT})"]
+    assert xfail_problems("t.py", f"    pytest.{XF}({STRICT}, raises=X)") == [f"t.py: {XF}({STRICT}, raises=X)"]
+    assert xfail_problems("t.py", f"@pytest.mark.{XF}({STRICT}, raises=AssertionError, reason='x')") == []
 
 
 ENVIRONMENT_SKIPS = {"system/test_two_hosts.py"}

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import os
 import time
+from pathlib import Path
 
 import pytest
 
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.workers import WorkerPool, context, parallel_map
+from waiting import wait_until
 
 STATE = {"value": "as imported"}
 """Changed by a test in this process: a spawned worker imports this module afresh and sees the
@@ -24,8 +26,16 @@ def _pid(_job: int) -> int:
     return os.getpid()
 
 
+MARKERS = "TBM_TEST_WORKER_MARKERS"  # a directory the pool's workers see (spawned: by the environment)
+
+
 def _square_late_first(x: int) -> int:
-    time.sleep(0.5 if x == 0 else 0.0)    # the first job finishes last
+    """x²; job 0 finishes only once job 1 has (a condition, with a timeout), so it finishes last."""
+    markers = Path(os.environ[MARKERS])
+    if x == 0:
+        wait_until((markers / "done-1").exists, 30.0, "job 1's marker", poll=lambda: time.sleep(0.01))
+    else:
+        (markers / f"done-{x}").touch()
     return x * x
 
 
@@ -51,10 +61,13 @@ def test_one_worker_runs_here_without_a_process():
 
 
 @pytest.fixture(scope="module")
-def pool():
-    """Two spawned workers shared by the tests below (each start costs seconds: the imports)."""
-    with WorkerPool(2) as shared:
-        yield shared
+def pool(tmp_path_factory):
+    """Two spawned workers shared by the tests below (each start costs seconds: the imports), told
+    where the jobs leave their markers before they start."""
+    with pytest.MonkeyPatch.context() as env:
+        env.setenv(MARKERS, str(tmp_path_factory.mktemp("markers")))
+        with WorkerPool(2) as shared:
+            yield shared
 
 
 def test_results_keep_the_jobs_order_whatever_finishes_first(pool):
