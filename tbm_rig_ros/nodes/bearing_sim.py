@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import array
 import collections
-import dataclasses
 import time
 
 import numpy as np
@@ -23,9 +22,9 @@ from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 from tbm_rig_msgs.msg import BearingState, PlcState, VibrationBlock
 
-from tbm_rig_ros.model import OperatingPoint, Profile, RigModel, RigParameters, profile_parameters
-from tbm_rig_ros.model.fingerprint import MODEL_HASH_KEY, model_hash
-from tbm_rig_ros.model.profile_file import check_profile_file, load_profile_file, profile_file_parameters
+from tbm_rig_ros.model import OperatingPoint, Profile, RigModel, RigParameters
+from tbm_rig_ros.model.fingerprint import MODEL_HASH_KEY, model_hash, simulator_parameters
+from tbm_rig_ros.model.profile_file import check_profile_file, load_profile_file
 from tbm_rig_ros.model.structure import load_structure_file
 from tbm_rig_ros import contract
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
@@ -128,31 +127,22 @@ class BearingSimNode(Node):
             self._start()
 
     def _rig_parameters(self, base: RigParameters) -> RigParameters:
-        params = self._profile_parameters(base)
-        path = self.params["structure_file"]
-        if not path:
-            self._log_model_hash(params)
-            return params
-        structure = load_structure_file(path)
-        self.get_logger().info(f"model: structure file {path} ({len(structure.modes)} modes: "
-                               + ", ".join(f"{m.name} {m.natural_frequency_hz:.4g} Hz" for m in structure.modes)
-                               + f"; bearing path factor {structure.bearing_path_factor:g}; {structure.provenance})")
-        params = dataclasses.replace(params, structure=structure)
-        self._log_model_hash(params)
+        """The model from `profile`, `profile_file` and `structure_file` by the rule the bag's model
+        hash follows (`model.fingerprint.simulator_parameters`), each file and the hash logged."""
+        p = self.params
+        params = simulator_parameters(p["profile"], p["profile_file"], p["structure_file"], base)
+        if p["profile_file"]:
+            loaded = load_profile_file(p["profile_file"])
+            self.get_logger().info(f"model: profile file {p['profile_file']} ({loaded.base.value} "
+                                   f"profile with {', '.join(loaded.values())} set, in place of "
+                                   f"profile={p['profile']!r}; {loaded.provenance})")
+        if p["structure_file"]:
+            structure = params.structure
+            self.get_logger().info(f"model: structure file {p['structure_file']} ({len(structure.modes)} modes: "
+                                   + ", ".join(f"{m.name} {m.natural_frequency_hz:.4g} Hz" for m in structure.modes)
+                                   + f"; bearing path factor {structure.bearing_path_factor:g}; {structure.provenance})")
+        self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, p['vibration_model'])}")
         return params
-
-    def _log_model_hash(self, params: RigParameters) -> None:
-        """The hash `tbm-rig experiment` records in the bag (`model.fingerprint`), for comparison."""
-        self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, self.params['vibration_model'])}")
-
-    def _profile_parameters(self, base: RigParameters) -> RigParameters:
-        if not self.params["profile_file"]:
-            return profile_parameters(self.params["profile"], base)
-        loaded = load_profile_file(self.params["profile_file"])
-        self.get_logger().info(f"model: profile file {self.params['profile_file']} ({loaded.base.value} "
-                               f"profile with {', '.join(loaded.values())} set, in place of "
-                               f"profile={self.params['profile']!r}; {loaded.provenance})")
-        return profile_file_parameters(loaded, base)
 
     @property
     def now_ns(self) -> int:
