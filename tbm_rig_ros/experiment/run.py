@@ -81,11 +81,11 @@ def with_model_record(graph: GraphSpec) -> GraphSpec:
     """Every recorder's custom data gains what made the bag (`model.fingerprint.recorded_model`:
     the package version and the hash of the simulator's resolved model), when the graph's
     simulators (one, or one per rig) all run one model. Used by `experiment` and `up`."""
-    sims = [n for n in graph.nodes if n.module == contract.BEARING_SIM]
-    hashes = {_model_record(sim) for sim in sims}
-    if len(hashes) != 1:
+    settings = {_model_settings(n) for n in graph.nodes if n.module == contract.BEARING_SIM}
+    records = {_model_record(*s) for s in settings}   # once per distinct simulator, not per rig
+    if len(records) != 1:    # no simulator here, or rigs of different models: no one hash
         return graph
-    record = [f"{key}={value}" for key, value in dict(hashes.pop()).items()]
+    record = [f"{key}={value}" for key, value in records.pop()]
     for recorder in [n for n in graph.nodes if n.module == contract.RECORDER]:
         custom = [c for c in recorder.parameters.get("custom_data", []) if c]
         given = {c.partition("=")[0] for c in custom}
@@ -94,10 +94,16 @@ def with_model_record(graph: GraphSpec) -> GraphSpec:
     return graph
 
 
-def _model_record(sim) -> tuple[tuple[str, str], ...]:
-    params = simulator_parameters(*(_simulator_setting(sim, name)
-                                    for name in ("profile", "profile_file", "structure_file")))
-    return tuple(sorted(recorded_model(params, _simulator_setting(sim, "vibration_model")).items()))
+def _model_record(profile: str, profile_file: str, structure_file: str,
+                  vibration: str) -> tuple[tuple[str, str], ...]:
+    params = simulator_parameters(profile, profile_file, structure_file)
+    return tuple(recorded_model(params, vibration).items())
+
+
+def _model_settings(sim) -> tuple[str, ...]:
+    """The simulator parameters its model follows: profile, profile file, structure file, vibration model."""
+    return tuple(_simulator_setting(sim, name) for name in ("profile", "profile_file", "structure_file",
+                                                            "vibration_model"))
 
 
 def _simulator_setting(sim, name: str) -> str:

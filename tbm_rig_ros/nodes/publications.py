@@ -159,7 +159,7 @@ class Publications:
     def warn_open(self, pub: Counted, why: str) -> None:
         matched = pub.get_subscription_count()
         self._node.get_logger().warn(
-            f"{pub.topic_name}: {why} with {matched} readers matched, awaiting {pub.need.text() if pub.need else 'none'}; publishing "
+            f"{pub.topic_name}: {why} with {matched} readers matched, awaiting {_awaiting(pub)}; publishing "
             f"the {len(pub.held)} held messages (a reader that has not matched misses them)")
 
     def report(self) -> PublisherReport:
@@ -203,7 +203,7 @@ class Publications:
             elif pub.held:
                 self._node.get_logger().warn(
                     f"{pub.topic_name}: {len(pub.held)} messages held for readers that never matched "
-                    f"(awaiting {pub.need.text() if pub.need else 'none'}) are dropped, not published")
+                    f"(awaiting {_awaiting(pub)}) are dropped, not published")
                 pub.held.clear()
 
     def _recorder_present(self) -> bool:
@@ -233,6 +233,11 @@ class Publications:
 def _node_name(info) -> str:
     """The fully qualified name of a graph endpoint's node."""
     return info.node_namespace.rstrip("/") + "/" + info.node_name
+
+
+def _awaiting(pub: Counted) -> str:
+    """What a held topic still waits for, for a warning."""
+    return pub.need.text() if pub.need else "none"
 
 
 PARTICIPANT_PREFIX_BYTES = 12  # a DDS GUID's prefix names its participant (the rest, the endpoint)
