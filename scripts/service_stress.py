@@ -21,8 +21,10 @@ graph of someone else's in this ROS_DOMAIN_ID; the PLC runs in a namespace of it
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -71,6 +73,7 @@ class Summary:
     reply_s_median: float
     reply_s_max: float
     wall_s: float
+    stalled_workers: int = 0    # workers stuck with clients left, replaced (`run_workers`)
 
 
 # --- the server ------------------------------------------------------------------------------
@@ -183,32 +186,61 @@ def run_executor(executor: str, args, env: dict[str, str], log_dir: Path) -> tup
     server = start_server(executor, env, log_path, namespace)
     start = time.monotonic()
     try:
-        calls = run_workers(args, env, namespace)
+        calls, stalled = run_workers(args, env, namespace)
     finally:
         stop_process(server)
     wall_s = time.monotonic() - start
-    return summarise(executor, args.mode, calls, log_path.read_text(), wall_s), calls
+    summary = summarise(executor, args.mode, calls, log_path.read_text(), wall_s)
+    return dataclasses.replace(summary, stalled_workers=stalled), calls
 
 
-def run_workers(args, env: dict[str, str], namespace: str) -> list[Call]:
+STALL_S = 100.0     # no call's line for this long: the worker is stuck (a call waits at most 60 + 30 s)
+RESTARTS_MAX = 2    # a stuck worker's remaining clients run in a new worker, at most this often
+
+
+def run_workers(args, env: dict[str, str], namespace: str) -> tuple[list[Call], int]:
+    """Every call of every worker, and how many workers were stuck and replaced: a worker once
+    stopped calling for good inside a fresh context's set-up or tear-down (after an answered
+    call), so its remaining clients run in a new worker and the stall is counted, not hidden."""
     shares = [args.clients // args.workers + (1 if w < args.clients % args.workers else 0)
               for w in range(args.workers)]
     firsts = [sum(shares[:w]) for w in range(args.workers)]
-    workers = [subprocess.Popen([sys.executable, __file__, "--worker", str(first), str(share),
-                                 "--services", ",".join(args.services), "--namespace", namespace,
-                                 "--mode", args.mode,
-                                 "--reply-timeout-s", str(args.reply_timeout_s)],
-                                stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env,
-                                cwd=ROOT)
-               for first, share in zip(firsts, shares) if share]
+    pending = [(first, share) for first, share in zip(firsts, shares) if share]
     calls: list[Call] = []
+    stalled = 0
+    for attempt in range(RESTARTS_MAX + 1):
+        workers = [(first, share, _start_worker(args, env, namespace, first, share)) for first, share in pending]
+        pending = []
+        for first, share, worker in workers:
+            done = _collect(worker, STALL_S)
+            calls += done
+            if len(done) < share and attempt < RESTARTS_MAX:
+                stalled += 1
+                pending.append((first + len(done), share - len(done)))
+        if not pending:
+            break
+    return calls, stalled
+
+
+def _start_worker(args, env: dict[str, str], namespace: str, first: int, count: int) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, __file__, "--worker", str(first), str(count),
+                             "--services", ",".join(args.services), "--namespace", namespace,
+                             "--mode", args.mode, "--reply-timeout-s", str(args.reply_timeout_s)],
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env, cwd=ROOT)
+
+
+def _collect(worker: subprocess.Popen, stall_s: float) -> list[Call]:
+    """The worker's calls, line by line, until it exits or prints nothing for `stall_s`; then stopped."""
+    calls = []
     try:
-        for worker in workers:
-            out, _ = worker.communicate(timeout=args.worker_timeout_s)
-            calls += [Call(**json.loads(line)) for line in out.splitlines() if line.startswith("{")]
+        while select.select([worker.stdout], [], [], stall_s)[0]:
+            line = worker.stdout.readline()
+            if not line:
+                break
+            if line.startswith("{"):
+                calls.append(Call(**json.loads(line)))
     finally:
-        for worker in workers:
-            stop_process(worker)
+        stop_process(worker)
     return calls
 
 
@@ -241,7 +273,6 @@ def parse(argv: list[str] | None = None):
     p.add_argument("--reply-timeout-s", type=float, default=30.0,
                    help="raw: the wait for the reply; retry: call_service's timeout (default 30, the "
                         "conductor's: a loaded CI host once needed more than 10)")
-    p.add_argument("--worker-timeout-s", type=float, default=1800.0)
     p.add_argument("--json", type=Path, help="write the summaries and every call here")
     p.add_argument("--log-dir", type=Path, help="the PLC's output goes here (default: a temporary folder)")
     p.add_argument("--worker", nargs=2, type=int, metavar=("FIRST", "COUNT"), help=argparse.SUPPRESS)
