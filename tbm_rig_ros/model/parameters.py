@@ -69,9 +69,9 @@ class RigParameters:
                                      "Table 2 (Sec. 4): cutter mounting radius 95-135 mm; 115 mm is its middle")
     cutter_radius_m: float = param(0.115, Kind.ASSUMED, "the paper gives no disc diameter; taken equal to the "
                                    "middle mounting radius (a 230 mm disc: the head turns once per cutter turn)")
-    sample_rate_hz: float = param(20000.0, Kind.ASSUMED, "simulation sample rate, a choice: 10x the DH5980's "
+    sample_rate_hz: float = param(20000.0, Kind.CHOICE, "simulation sample rate, a choice: 10x the DH5980's "
                                   "2000 Hz upper band edge (Sec. 4)")
-    seed: int = param(0, Kind.ASSUMED, "default random seed, an arbitrary choice (not a physical quantity)")
+    seed: int = param(0, Kind.CHOICE, "default random seed, an arbitrary choice (not a physical quantity)")
     pair: PairParameters = param_factory(PairParameters, Kind.ASSUMED,
                                          "back-to-back pair: spacing and assembly setting (see model/pair.py)")
 

@@ -66,12 +66,12 @@ class PeriodicForcing:
     roller_scatter_um: float = param(
         0.5, _A, "standard deviation of the roller diameters of one set: ISO 3096 grade G2 allows a lot "
         "diameter variation of 2 um; a quarter of it, a guess")
-    geometry_seed: int = param(12345, _A, "seed of the roller-diameter draw: one fixed bearing, not a chipping "
+    geometry_seed: int = param(12345, Kind.CHOICE, "seed of the roller-diameter draw: one fixed bearing, not a chipping "
                                           "realisation (an arbitrary choice)")
-    include_ring_runout: bool = param(True, _A, "model switch")
-    include_rock_path: bool = param(True, _A, "model switch")
-    include_waviness: bool = param(True, _A, "model switch")
-    include_roller_scatter: bool = param(True, _A, "model switch")
+    include_ring_runout: bool = param(True, Kind.CHOICE, "model switch")
+    include_rock_path: bool = param(True, Kind.CHOICE, "model switch")
+    include_waviness: bool = param(True, Kind.CHOICE, "model switch")
+    include_roller_scatter: bool = param(True, Kind.CHOICE, "model switch")
 
     def __post_init__(self) -> None:
         _harmonics("ring_runout_um", self.ring_runout_um, 500.0)

@@ -18,7 +18,11 @@ Kinds (what a reader may conclude from a result that uses the parameter):
 * ``standard``: an ISO/DIN standard (ISO 286, ISO 492, ISO 281, ISO 355);
 * ``textbook``: a textbook or handbook value (Harris, Palmgren, Rostami's CSM, Incropera);
 * ``measured-in-paper``: a number the paper gives as a fact of its rig or bearing (Table 1, 2);
-* ``assumed``: an estimate the project made without looking at any paper result;
+* ``assumed``: an estimate the project made without looking at any paper result. Every numeric
+  assumed parameter carries a plausible range (``plausible=(low, high)`` and ``why``, the reason
+  for those bounds); ``tbm-rig model --sensitivity`` varies the inputs over them;
+* ``choice``: a modelling or numerical choice that is not an estimate of a physical quantity (a
+  sample rate, a random seed, a model switch);
 * ``chosen-to-match``: picked, or fitted, by looking at a paper result (the note names the figure
   or section). A result that depends on such a parameter is not a prediction of that result.
 """
@@ -43,19 +47,36 @@ class Kind(str, enum.Enum):
     TEXTBOOK = "textbook"
     MEASURED_IN_PAPER = "measured-in-paper"
     ASSUMED = "assumed"
+    CHOICE = "choice"
     CHOSEN_TO_MATCH = "chosen-to-match"
 
 
 @dataclass(frozen=True)
 class Provenance:
+    """Kind and source of a number; an assumed one also its plausible range and the reason for it.
+
+    For a tuple-valued parameter (amplitudes per order) the range is that of one factor applied to
+    every element (``scale=True``); otherwise it is in the parameter's own units.
+    """
+
     kind: Kind
     source: str
+    plausible: tuple[float, float] | None = None
+    why: str = ""
+    scale: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.kind, Kind):
             raise TypeError(f"provenance kind must be a Kind, got {self.kind!r}")
         if not self.source.strip():
             raise ValueError("provenance source must say where the number comes from, got an empty text")
+        if self.plausible is None:
+            return
+        low, high = self.plausible
+        if not low < high:
+            raise ValueError(f"plausible range must have low < high, got {self.plausible!r}")
+        if not self.why.strip():
+            raise ValueError(f"plausible range {self.plausible!r} must say why (the reason for its bounds)")
 
 
 @dataclass(frozen=True)
@@ -66,11 +87,16 @@ class ParameterSource:
     value: Any
     kind: Kind
     source: str
+    plausible: tuple[float, float] | None = None
+    why: str = ""
+    scale: bool = False
 
 
-def param(default: Any, kind: Kind, source: str) -> Any:
-    """A dataclass field with a default value and its provenance."""
-    return dataclasses.field(default=default, metadata={METADATA_KEY: Provenance(kind, source)})
+def param(default: Any, kind: Kind, source: str, *, plausible: tuple[float, float] | None = None,
+          why: str = "", scale: bool = False) -> Any:
+    """A dataclass field with a default value and its provenance (an assumed one with its range)."""
+    prov = Provenance(kind, source, plausible, why, scale)
+    return dataclasses.field(default=default, metadata={METADATA_KEY: prov})
 
 
 def param_factory(factory: Callable[[], Any], kind: Kind, source: str) -> Any:
@@ -78,9 +104,10 @@ def param_factory(factory: Callable[[], Any], kind: Kind, source: str) -> Any:
     return dataclasses.field(default_factory=factory, metadata={METADATA_KEY: Provenance(kind, source)})
 
 
-def param_required(kind: Kind, source: str) -> Any:
+def param_required(kind: Kind, source: str, *, plausible: tuple[float, float] | None = None,
+                   why: str = "") -> Any:
     """A dataclass field without a default (the caller must give it) and its provenance."""
-    return dataclasses.field(metadata={METADATA_KEY: Provenance(kind, source)})
+    return dataclasses.field(metadata={METADATA_KEY: Provenance(kind, source, plausible, why)})
 
 
 def label(default: Any = dataclasses.MISSING) -> Any:
@@ -124,7 +151,8 @@ def parameter_sources(obj: Any, overrides: Mapping[str, Provenance] | None = Non
     for path, value, prov in _leaves(obj, ""):
         prov = overrides.get(path, prov)
         if prov is not None:
-            rows.append(ParameterSource(path, value, prov.kind, prov.source))
+            rows.append(ParameterSource(path, value, prov.kind, prov.source, prov.plausible, prov.why,
+                                        prov.scale))
     return rows
 
 

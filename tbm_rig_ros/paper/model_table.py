@@ -75,6 +75,17 @@ def _value(value: object) -> str:
     return getattr(value, "name", None) or str(value)
 
 
+def _source(source: ParameterSource) -> str:
+    return f"{source.source} [range: {source.why}]" if source.why else source.source
+
+
+def _range(source: ParameterSource) -> str:
+    if source.plausible is None:
+        return ""
+    low, high = source.plausible
+    return f"x{low:.3g}-{high:.3g}" if source.scale else f"{low:.3g}-{high:.3g}"
+
+
 def provenance_text(sources: Iterable[ParameterSource], profile: str) -> str:
     """The parameters of ``profile``, grouped by kind: path, value and where it comes from."""
     sources = list(sources)
@@ -83,6 +94,7 @@ def provenance_text(sources: Iterable[ParameterSource], profile: str) -> str:
         group = [s for s in sources if s.kind is kind]
         if group:
             lines += ["", f"{kind.value} ({len(group)})",
-                      text_table((Column("parameter", 42), Column("value", 12, ">"), Column("source", gap=2)),
-                                 [[s.path, _value(s.value), s.source] for s in group])]
+                      text_table((Column("parameter", 42), Column("value", 12, ">"), Column("plausible", 14, ">"),
+                                  Column("source", gap=2)),
+                                 [[s.path, _value(s.value), _range(s), _source(s)] for s in group])]
     return "\n".join(lines)

@@ -182,7 +182,7 @@ def test_references_read_the_figures_and_sections_a_source_names() -> None:
 def test_provenance_lists_every_parameter_with_its_kind(profile: str) -> None:
     text = _stdout(["model", "--provenance", "--profile", profile])
     groups = dict(re.findall(r"^([a-z-]+) \((\d+)\)$", text, flags=re.MULTILINE))
-    assert set(groups) <= ROLES | {"catalogue", "standard", "textbook", "measured-in-paper", "assumed"}
+    assert set(groups) <= ROLES | {"catalogue", "standard", "textbook", "measured-in-paper", "assumed", "choice"}
     total = int(re.search(r"\((\d+) parameters\)", text).group(1))
     assert sum(int(n) for n in groups.values()) == total > 40
     lines = text.splitlines()
