@@ -35,7 +35,8 @@ class BearingGeometry:
     roller_large_diameter_m: float = param_required(_M, "Table 1: Dw = 6.24 mm")
     roller_small_diameter_m: float = param_required(_M, "Table 1: dw = 5.44 mm")
     roller_count: int = param(20, Kind.ASSUMED, "not published (Table 1 omits it); 20 rollers estimated "
-                              "from the pitch circle and roller diameter of Table 1")
+                              "from the pitch circle and roller diameter of Table 1",
+        plausible=(18, 22), why="Z = pi dm / (Dw + gap): 21.4 with no gap between rollers of Table 1's size; cages of this size leave 5-15 % of the pitch circle, 18-21 rollers; 22 an upper bound")
     source: str = label("")
     radial_clearance_group_n_min_m: float = param(
         5e-6, Kind.STANDARD,
@@ -112,7 +113,8 @@ class Material:
     specific_heat_j_per_kg_k: float = param_required(_T, "steel: c = 460 J/(kg K) (Incropera, carbon steels)")
     conductivity_w_per_m_k: float = param_required(_T, "100Cr6: k = 40-46 W/(m K); 45 (handbook value)")
     yield_strength_pa: float = param_required(
-        Kind.ASSUMED, "1000 MPa, a conservative round value below hardened 100Cr6's (> 1.5 GPa handbook)")
+        Kind.ASSUMED, "1000 MPa, a conservative round value below hardened 100Cr6's (> 1.5 GPa handbook)",
+        plausible=(1000000000.0, 2000000000.0), why='through-hardened 100Cr6 yields at 1.5-2 GPa; 1 GPa a conservative floor')
 
     def __post_init__(self) -> None:
         for name in ("youngs_modulus_pa", "density_kg_per_m3", "specific_heat_j_per_kg_k",

@@ -52,11 +52,16 @@ _ROSTAMI = "Rostami 1997, CSM model"
 class RockParameters:
     """Rock and cutter of the CSM model (SI)."""
 
-    compressive_strength_pa: float = param(50e6, Kind.ASSUMED, "medium sandstone; the paper names no rock")
-    tensile_strength_pa: float = param(4e6, Kind.ASSUMED, "medium sandstone (~sigma_c / 12)")
-    spacing_m: float = param(0.04, Kind.ASSUMED, "one cutter on the rig; a typical TBM cutter spacing")
+    compressive_strength_pa: float = param(50e6, Kind.ASSUMED, "medium sandstone; the paper names no rock",
+
+        plausible=(30000000.0, 150000000.0), why='rig rock blocks: weak sandstone (30 MPa) to granite (150 MPa)')
+    tensile_strength_pa: float = param(4e6, Kind.ASSUMED, "medium sandstone (~sigma_c / 12)",
+        plausible=(2000000.0, 12000000.0), why='sigma_c / 15 to sigma_c / 8 over those rocks')
+    spacing_m: float = param(0.04, Kind.ASSUMED, "one cutter on the rig; a typical TBM cutter spacing",
+        plausible=(0.03, 0.09), why='spacing of a single track (relieved) cut on a rig: 30-90 mm')
     cutter_radius_m: float = param(0.115, Kind.ASSUMED, "= RigParameters.cutter_radius_m (rock_under_cutter)")
-    tip_width_m: float = param(6e-3, Kind.ASSUMED, "constant-section tip of a small disc")
+    tip_width_m: float = param(6e-3, Kind.ASSUMED, "constant-section tip of a small disc",
+        plausible=(0.004, 0.013), why="constant-section tips of small discs (4-10 mm) up to a 17-inch disc's 12.7 mm")
     pressure_distribution_psi: float = param(0.1, Kind.TEXTBOOK, f"{_ROSTAMI}: psi ~ 0.1 for sharp CCS cutters")
 
     def __post_init__(self) -> None:

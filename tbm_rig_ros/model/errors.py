@@ -6,7 +6,7 @@ import math
 
 from tbm_rig_ros.errors import EXIT_USAGE, RigError
 
-__all__ = ["ModelInputError", "require_in_range", "require_positive"]
+__all__ = ["ModelConvergenceError", "ModelInputError", "require_in_range", "require_positive"]
 
 
 class ModelInputError(RigError, ValueError):
@@ -16,6 +16,11 @@ class ModelInputError(RigError, ValueError):
     """
 
     exit_code = EXIT_USAGE
+
+
+class ModelConvergenceError(RigError, RuntimeError):
+    """An iteration of the model did not settle within its limit (the message names the iteration,
+    its limit and the residual left). Not bad input: exit code 1."""
 
 
 def require_in_range(name: str, value: float, low: float, high: float) -> float:

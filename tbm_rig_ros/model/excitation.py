@@ -70,16 +70,25 @@ class ExcitationParameters:
     """
 
     chip_length_m: float = param(0.06, _A, "mean rolled distance between major chips, a guess "
-                                 "(4 Hz at 0.24 m/s; chip frequencies 1-15 Hz, docs/physics.md §6)")
-    chip_spacing_shape: float = param(4.0, _A, "gamma shape of the chip spacing, a guess (CoV 0.5)")
+                                 "(4 Hz at 0.24 m/s; chip frequencies 1-15 Hz, docs/physics.md §6)",
+
+        plausible=(0.02, 0.15), why='major-chip spacing along the track of a lab cut: chip frequencies 1-15 Hz at 0.24 m/s (docs/physics.md §6)')
+    chip_spacing_shape: float = param(4.0, _A, "gamma shape of the chip spacing, a guess (CoV 0.5)",
+        plausible=(2.0, 8.0), why='coefficient of variation 0.35-0.7 of the chip spacing')
     chip_drop_fraction: float = param(0.4, _A, "mean chip force drop / F_n, a guess for a sub-mm lab cut "
-                                      "(peak/mean 1.2-1.3; Rostami's CSM: 1.5-3 when deep)")
-    chip_drop_spread: float = param(0.5, _A, "uniform spread of the chip drop, a guess")
-    chip_drop_time_s: float = param(5e-3, _A, "unloading time of the crushed zone, a guess")
-    crush_rms_fraction: float = param(0.002, _A, "crushing noise RMS / F_n, a guess")
-    crush_correlation_length_m: float = param(1e-3, _A, "crushing correlation length ~ rock grain size, a guess")
+                                      "(peak/mean 1.2-1.3; Rostami's CSM: 1.5-3 when deep)",
+        plausible=(0.2, 0.6), why='force drop of a major chip: peak/mean 1.1-1.5 for a sub-mm lab cut')
+    chip_drop_spread: float = param(0.5, _A, "uniform spread of the chip drop, a guess",
+        plausible=(0.2, 0.8), why='spread of the chip drops: half to nearly all of the mean')
+    chip_drop_time_s: float = param(5e-3, _A, "unloading time of the crushed zone, a guess",
+        plausible=(0.002, 0.01), why='unloading of the crushed zone: 0.5-2.5 mm of rolling at 0.24 m/s')
+    crush_rms_fraction: float = param(0.002, _A, "crushing noise RMS / F_n, a guess",
+        plausible=(0.001, 0.01), why='crushing noise 0.1-1 % of the normal force')
+    crush_correlation_length_m: float = param(1e-3, _A, "crushing correlation length ~ rock grain size, a guess",
+        plausible=(0.0005, 0.003), why='grain sizes of sandstone to granite, 0.5-3 mm')
     hub_mass_kg: float = param(3.0, _A, "hub and ring on the bearings, estimated from their size "
-                               "(same estimate as ThermalParameters.hub_mass_kg)")
+                               "(same estimate as ThermalParameters.hub_mass_kg)",
+        plausible=(2.0, 5.0), why='hub and disc ring of a small disc cutter, from their sizes +- 50 %')
 
     def __post_init__(self) -> None:
         require_positive("chip_length_m", self.chip_length_m)

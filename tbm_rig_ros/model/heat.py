@@ -17,8 +17,8 @@ mm, n in rpm, nu in mm2/s and loads in N; for a tapered roller bearing
   (grease / oil mist at 20 rpm).
 
 The loads are those the bearing's rollers actually carry, so the friction sees the preload: Fr is
-the radial load of the bearing (cutter load / 2) and Fa = sin(alpha_o) sum_j Q_o,j is the axial
-force its cup contacts carry, from the roller contact loads (``roller_contact_loads_n``: the
+the radial load of the bearing (cutter load / 2) and Fa is the axial force of the pair's equilibrium
+(its rollers' normals at the mean angle: ``axial_loads_n``), from the roller contact loads (``roller_contact_loads_n``: the
 normal load of every roller's cup contact, both bearings). With clearance that is the induced axial
 force (~0.36 Fr, ISO 281's 0.5 Fr / Y); an interference that turns the clearance into a preload
 loads every roller and Fa grows with it (SKF: Fa is the total axial load, preload included). H =
@@ -62,7 +62,9 @@ class HeatParameters:
     """Heat source coefficients, each with its provenance (``tbm-rig model --provenance``)."""
 
     lubricant_viscosity_mm2_per_s: float = param(
-        60.0, Kind.ASSUMED, "grease base oil at the operating temperature; the paper names no lubricant")
+        60.0, Kind.ASSUMED, "grease base oil at the operating temperature; the paper names no lubricant",
+
+        plausible=(20.0, 150.0), why='grease base oils ISO VG 68-460 at 40-80 degC operating temperature')
     skf_r1: float = param(2.38e-6, Kind.CATALOGUE, _SKF_320X + ": R1")
     skf_r2: float = param(10.9, Kind.CATALOGUE, _SKF_320X + ": R2")
     skf_s1: float = param(0.014, Kind.CATALOGUE, _SKF_320X + ": S1")
@@ -73,19 +75,23 @@ class HeatParameters:
     replenishment_constant_krs: float = param(3e-8, Kind.CATALOGUE, f"{_SKF}: K_rs = 3e-8, low oil level / grease")
     geometry_constant_kz: float = param(6.0, Kind.CATALOGUE, f"{_SKF}: K_Z = 6 for tapered roller bearings "
                                                              "(recalled)")
-    drag_torque_n_m: float = param(0.0, Kind.ASSUMED, "SKF's M_drag is for an oil bath (~n^2); grease at 20 rpm: 0")
+    drag_torque_n_m: float = param(0.0, Kind.ASSUMED, "SKF's M_drag is for an oil bath (~n^2); grease at 20 rpm: 0",
+        plausible=(0.0, 0.1), why="SKF's oil-bath drag scaled to grease packing at 10-40 rpm: at most 0.1 N m")
     sliding_heat_to_rollers_share: float = param(
-        0.5, Kind.ASSUMED, "rib-roller end sliding heat split equally between the rollers and the cone")
+        0.5, Kind.ASSUMED, "rib-roller end sliding heat split equally between the rollers and the cone",
+        plausible=(0.3, 0.7), why='an equal split +- 0.2: the roller end and the rib are of one steel, the rib is better cooled')
     rock: RockParameters = param_factory(
         RockParameters, Kind.ASSUMED, "CSM rock of model.csm; cutter radius = RigParameters.cutter_radius_m")
     rock_heat_fraction: float = param(
         0.3, Kind.CHOSEN_TO_MATCH, "share of the rolling work entering the cutter; with the former fixed RC 0.08 "
         "it made the physical roller rise equal the paper's +15.87 K (Fig. 10, heat scale 0.9993); kept")
-    seal_drag_torque_n_m: float = param(1.0, Kind.ASSUMED, "floating seal drag of the cutter (whole cutter)")
-    heat_scale: float = param(1.0, Kind.ASSUMED, "1 = the physical sources unscaled; the paper profile fits it "
+    seal_drag_torque_n_m: float = param(1.0, Kind.ASSUMED, "floating seal drag of the cutter (whole cutter)",
+        plausible=(0.3, 3.0), why='floating (duo-cone) seal drag of small disc cutters, 0.3-3 N m')
+    heat_scale: float = param(1.0, Kind.CHOICE, "1 = the physical sources unscaled; the paper profile fits it "
                                                  "on Fig. 10 (model/paper_profile.py)")
     load_independent_torque_n_m: float = param(
-        0.0, Kind.ASSUMED, "0 = none; the paper profile fits it on Fig. 10 (model/paper_profile.py)")
+        0.0, Kind.ASSUMED, "0 = none; the paper profile fits it on Fig. 10 (model/paper_profile.py)",
+        plausible=(0.0, 1.0), why="unmodelled drag beyond SKF's terms and the seal (grease churning, cage): SKF-level estimates stay below 1 N m; the paper profile's fitted 11 N m (23 W at 20 rpm) lies ~10x above it")
 
     def __post_init__(self) -> None:
         require_in_range("lubricant_viscosity_mm2_per_s", self.lubricant_viscosity_mm2_per_s, 1.0, 1e4)
@@ -142,13 +148,19 @@ class HeatSources:
 
 
 def axial_loads_n(geometry: BearingGeometry, roller_contact_loads_n: np.ndarray) -> np.ndarray:
-    """Axial force of each bearing carried by its cup contacts, Fa = sin(alpha_o) sum_j Q_o,j (N)."""
+    """Axial force of each bearing, the pair's: Fa = tan(alpha_m) cos(alpha_o) sum_j Q_o,j (N).
+
+    The pair (``pair``) sets each roller's normal along the mean contact angle alpha_m and its cup
+    contact load Q_o shares the radial component (``PairState.contact_loads_n``); so the axial force
+    the pair's equilibrium carries is sum Q sin(alpha_m) = tan(alpha_m) sum Q_o cos(alpha_o). (Taking
+    sin(alpha_o) sum Q_o instead gave tan 16 / tan 13.5 = 1.19 times the pair's own axial force.)"""
     loads = np.asarray(roller_contact_loads_n, dtype=float)
     if loads.ndim != 2 or loads.shape[0] != BEARINGS_PER_CUTTER or not np.all(np.isfinite(loads)) \
             or np.any(loads < 0.0):
         raise ModelInputError(f"roller_contact_loads_n must be a {BEARINGS_PER_CUTTER} x Z array of loads in "
                               f"[0, inf) N, got shape {loads.shape}")
-    return math.sin(geometry.cup_contact_angle_rad) * loads.sum(axis=1)
+    return (math.tan(geometry.mean_contact_angle_rad) * math.cos(geometry.cup_contact_angle_rad)
+            * loads.sum(axis=1))
 
 
 def bearing_friction(geometry: BearingGeometry, params: HeatParameters, speed_rpm: float,

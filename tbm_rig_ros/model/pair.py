@@ -69,9 +69,11 @@ class PairParameters:
     bearing_spacing_m: float = param(
         17e-3, Kind.ASSUMED,
         "centre distance of the two bearings; not published: the cones abut (spacing = cone width "
-        "B = 17 mm of Table 1); sets only the tilt stiffness (the cutter load acts at the pair centre)")
+        "B = 17 mm of Table 1); sets only the tilt stiffness (the cutter load acts at the pair centre)",
+
+        plausible=(0.017, 0.04), why='the cones abut (17 mm) up to a 23 mm spacer between them')
     assembly_axial_preload_m: float = param(
-        0.0, Kind.ASSUMED,
+        0.0, Kind.CHOICE,
         "axial preload displacement set at assembly beyond the adjusted clearance (the paper's "
         "'fixed pretension', §2.2 item 3, is not quantified); 0: the pair is set to the adjusted "
         "clearance FitParameters.adjusted_clearance_m and the press fit alone makes the preload")

@@ -56,16 +56,21 @@ class PeriodicForcing:
 
     ring_runout_um: tuple[float, ...] = param(
         (10.0, 3.0, 1.0), _A, "disc ring radial runout and out-of-roundness per cutter-rotation order, a guess "
-        "for a turned and hardened ring (runout tolerances of 0.01-0.03 mm); phases 0")
+        "for a turned and hardened ring (runout tolerances of 0.01-0.03 mm); phases 0",
+
+        plausible=(0.3, 3.0), why='x0.3-3: runout of a turned and hardened ring, 3-30 um at 1X (tolerances 0.01-0.03 mm)', scale=True)
     rock_path_um: tuple[float, ...] = param(
         (20.0, 5.0), _A, "height variation of a sawn rock block's surface along the track per head-revolution "
-        "order, a guess (flatness 0.02-0.05 mm over 400 mm); phases 0")
+        "order, a guess (flatness 0.02-0.05 mm over 400 mm); phases 0",
+        plausible=(0.5, 2.5), why="x0.5-2.5: a sawn block's flatness 0.01-0.05 mm along the track", scale=True)
     cone_waviness_um: tuple[float, ...] = param(
         (0.10, 0.05, 0.033, 0.025, 0.02), _A, "cone raceway waviness at kZ-1 and kZ+1 lobes, k = 1..5: 0.1 um "
-        "at ~Z lobes falling as 1/lobes, a guess for a ground raceway (typical 0.02-0.2 um); phases 0 and pi/2")
+        "at ~Z lobes falling as 1/lobes, a guess for a ground raceway (typical 0.02-0.2 um); phases 0 and pi/2",
+        plausible=(0.2, 2.0), why='x0.2-2: ground raceway waviness 0.02-0.2 um', scale=True)
     roller_scatter_um: float = param(
         0.5, _A, "standard deviation of the roller diameters of one set: ISO 3096 grade G2 allows a lot "
-        "diameter variation of 2 um; a quarter of it, a guess")
+        "diameter variation of 2 um; a quarter of it, a guess",
+        plausible=(0.1, 1.0), why="5-50 % of ISO 3096 grade G2's 2 um lot diameter variation")
     geometry_seed: int = param(12345, Kind.CHOICE, "seed of the roller-diameter draw: one fixed bearing, not a chipping "
                                           "realisation (an arbitrary choice)")
     include_ring_runout: bool = param(True, Kind.CHOICE, "model switch")

@@ -52,13 +52,17 @@ class FitParameters:
         9.5e-6, Kind.ASSUMED,
         "adjusted pair's radial clearance before the fit: 9.5 um, inside ISO 5753-1 Group N "
         "(24 < d <= 30 mm: 5-20 um); issue 12 review's 9-10 um (clearance class and fit); the "
-        "paper gives none (its 'fixed pretension', §2.2 item 3, is not quantified)")
-    shaft_bore_m: float = param(0.0, Kind.ASSUMED, "solid cutter shaft (the paper shows no bore)")
+        "paper gives none (its 'fixed pretension', §2.2 item 3, is not quantified)",
+
+        plausible=(5e-06, 2e-05), why='ISO 5753-1 Group N, 24 < d <= 30 mm: 5-20 um (the class a pair set to a clearance falls in; tbm-rig calibrate clearance derives it from an endplay or a rolling torque)')
+    shaft_bore_m: float = param(0.0, Kind.ASSUMED, "solid cutter shaft (the paper shows no bore)",
+        plausible=(0.0, 0.01), why='a solid shaft, or a lubrication / bolt bore up to a third of the 30 mm fit')
     shaft_finish: ShaftFinish = param(
         ShaftFinish.GROUND, Kind.CATALOGUE,
         "NSK/NTN interference-loss rule, ground shaft: effective = apparent d / (d + 2), d in mm")
     reference_temperature_c: float = param(
-        20.0, Kind.ASSUMED, "assembly (cold fit) temperature: room temperature 20 degC")
+        20.0, Kind.ASSUMED, "assembly (cold fit) temperature: room temperature 20 degC",
+        plausible=(15.0, 25.0), why="a workshop's temperature at assembly")
 
     def __post_init__(self) -> None:
         require_in_range("adjusted_clearance_m", self.adjusted_clearance_m, -200e-6, 200e-6)

@@ -17,7 +17,7 @@ import numpy as np
 from .catalogue import BearingGeometry
 from .contact import ContactParameters, contact_constant, contact_stiffness_n_per_m
 from .pair import PairParameters, assembled_clearance_m, solve_pair
-from .errors import require_in_range
+from .errors import ModelConvergenceError, require_in_range
 from .excitation import ExcitationInput
 from .press_fit import (effective_interference_m, lame_fit, operating_clearance_m,
                   thermal_clearance_change_m)
@@ -160,10 +160,14 @@ def steady_temperatures_c(op: OperatingPoint, params: RigParameters,
         loads = _quasi_static(op, params, temps, 0.0).roller_contact_loads_n
         total_w, heat_w = _heat_w(op, params, loads)
         steady = network.steady_state(heat_w, op.ambient_temperature_c)
-        if float(np.max(np.abs(steady - temps))) <= STEADY_TOLERANCE_K:
-            break
+        moved_k = float(np.max(np.abs(steady - temps)))
+        if moved_k <= STEADY_TOLERANCE_K:
+            return steady, total_w, heat_w
         temps = steady
-    return steady, total_w, heat_w
+    raise ModelConvergenceError(
+        f"steady temperatures at {op.radial_load_n:g} N, {op.speed_rpm:g} rpm, {op.interference_um:g} um did not "
+        f"settle in {STEADY_MAX_ITERATIONS} iterations: the last moved {moved_k:.3g} K, allowed "
+        f"{STEADY_TOLERANCE_K:g} K")
 
 
 def _quasi_static(op: OperatingPoint, params: RigParameters, temperatures_c: np.ndarray,

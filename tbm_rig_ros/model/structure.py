@@ -111,7 +111,7 @@ class RigStructure:
     """The rig's modes and the one factor on the blocked force of the bearing's geometric errors."""
 
     modes: tuple[RigMode, ...] = param_required(Kind.ASSUMED, "each mode carries its own provenance")
-    bearing_path_factor: float = param(1.0, Kind.ASSUMED, "1: the bearing's errors act through the rock "
+    bearing_path_factor: float = param(1.0, Kind.CHOICE, "1: the bearing's errors act through the rock "
                                        "contact in series with the pair, unscaled (physical profile)")
     provenance: str = label("")
 

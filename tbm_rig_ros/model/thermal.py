@@ -89,10 +89,15 @@ class ThermalParameters:
     the tool body", Sec. 4), so it is ``Node.HUB``; ``Node.BODY`` is the stationary seat.
     """
 
-    cage_and_grease_mass_kg: float = param(0.04, Kind.ASSUMED, "two pressed-steel cages plus grease")
-    hub_mass_kg: float = param(3.0, Kind.ASSUMED, "hub ~1.7 kg plus disc ring ~1.2 kg, from estimated sizes")
-    shaft_mass_kg: float = param(0.6, Kind.ASSUMED, "30 mm shaft, ~110 mm long")
-    body_mass_kg: float = param(1.0, Kind.ASSUMED, "warming part of the seat, lumped")
+    cage_and_grease_mass_kg: float = param(0.04, Kind.ASSUMED, "two pressed-steel cages plus grease",
+
+        plausible=(0.02, 0.08), why='two pressed-steel cages of a 32006 (~10 g each) plus 10-50 g of grease')
+    hub_mass_kg: float = param(3.0, Kind.ASSUMED, "hub ~1.7 kg plus disc ring ~1.2 kg, from estimated sizes",
+        plausible=(2.0, 5.0), why='hub and disc ring of a small disc cutter, from their sizes +- 50 %')
+    shaft_mass_kg: float = param(0.6, Kind.ASSUMED, "30 mm shaft, ~110 mm long",
+        plausible=(0.4, 1.0), why='a 30 mm shaft 70-180 mm long')
+    body_mass_kg: float = param(1.0, Kind.ASSUMED, "warming part of the seat, lumped",
+        plausible=(0.5, 3.0), why='the part of the seat that warms, lumped: 0.5-3 kg')
     roller_cone_w_per_k: float = _link(3.0, "40 lubricated line contacts plus grease")
     roller_cup_w_per_k: float = _link(3.0, "40 lubricated line contacts plus grease")
     cone_shaft_w_per_k: float = _link(25.0, "press-fit interface 3.2e-3 m2 at h ~ 8000 W/m2K")

@@ -50,14 +50,19 @@ def test_skf_friction_by_hand():
     assert friction.drag_n_m == 0.0
 
 
-def test_axial_load_is_the_cup_contacts_axial_components():
-    # sin(alpha_o) = sin(13.5 + 2.5 deg) = sin(16 deg); 20 rollers x 400 N
-    np.testing.assert_allclose(axial_loads_n(BEARING_32006X, LOADS_N), 8000.0 * math.sin(math.radians(16.0)),
-                               rtol=1e-12)
+# The pair's axial force: each roller's normal Q at the mean angle 13.5 deg, its cup load Q_o sharing the
+# radial component, Q cos(13.5) = Q_o cos(16 deg); axial = sum Q sin(13.5) = tan(13.5) cos(16) sum Q_o.
+FA_N = 8000.0 * math.cos(math.radians(16.0)) * math.tan(math.radians(13.5))
+
+
+def test_axial_load_is_the_pairs_axial_force():
+    # 20 rollers x 400 N at the cup; 1846 N (the cup angle's sin(16 deg) x 8000 would give 2205 N)
+    np.testing.assert_allclose(axial_loads_n(BEARING_32006X, LOADS_N), FA_N, rtol=1e-12)
+    assert 1845.0 < FA_N < 1847.0
 
 
 def test_heat_sources_by_hand():
-    fa = 8000.0 * math.sin(math.radians(16.0))
+    fa = FA_N
     rolling, sliding = _skf_by_hand(2500.0, fa)
     rc = penetration_for_normal_force(RockParameters(), 5000.0).rolling_coefficient
     sources = heat_sources(BEARING_32006X, HeatParameters(), 5000.0, 20.0, 0.240855, LOADS_N)

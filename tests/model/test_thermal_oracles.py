@@ -210,3 +210,13 @@ def test_a_cold_rig_has_no_fit_change_at_any_ambient(ambient_c):
                      vibration=False)
     snapshot = model.step(OperatingPoint(radial_load_n=5000.0, speed_rpm=0.0, interference_um=30.0, ambient_temperature_c=ambient_c), 600.0).snapshot
     assert snapshot.thermal_fit_change_um == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_steady_fixed_point_raises_when_it_does_not_settle(monkeypatch: pytest.MonkeyPatch) -> None:
+    # One iteration from the ambient cannot settle (the first heat moves every node by kelvins).
+    import tbm_rig_ros.model.rig as rig
+    from tbm_rig_ros.model.errors import ModelConvergenceError
+    monkeypatch.setattr(rig, "STEADY_MAX_ITERATIONS", 1)
+    op = OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=30.0)
+    with pytest.raises(ModelConvergenceError, match=r"did not settle in 1 iterations: the last moved .* K"):
+        steady_temperatures_c(op, RigParameters())
