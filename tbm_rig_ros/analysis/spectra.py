@@ -138,6 +138,39 @@ def order_amplitudes(x, sample_rate_hz: float, base_frequency_hz: float,
     return OrderAmplitudes(base, order_tuple, amps)
 
 
+def complex_amplitudes(x, sample_rate_hz: float, frequencies_hz: Sequence[float], window: str = "hann") -> np.ndarray:
+    """Complex amplitude A e^{i phi} at each frequency f > 0: a windowed DFT at exactly f (no bin grid).
+
+    c(f) = 2 sum_k x_k w_k e^{-2 pi i f t_k} / sum_k w_k with t_k = k / fs from the first sample, so a
+    tone A cos(2 pi f t + phi) reads A e^{i phi} (besides its own image at -f, < 1e-4 of A for hann
+    once the record holds a few periods). A tone at another frequency leaks in by the window's
+    response at the difference. Records that start at the same phase of a periodic forcing give
+    the same phase here: their mean keeps the phase-locked part. Noise of one-sided density S(f)
+    reads E|c|^2 = 4 S sum w^2 / (fs (sum w)^2), 3 S / T for hann over a record of T s (white noise of
+    sd s: 6 s^2 / N).
+    """
+    sig = checks.series("x", x)
+    fs = checks.positive("sample_rate_hz", sample_rate_hz)
+    freqs = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if freqs.size == 0 or not np.all(np.isfinite(freqs)) or np.any(freqs <= 0.0) or np.any(freqs > fs / 2):
+        raise AnalysisError(f"argument 'frequencies_hz' must be a non-empty sequence in (0, {fs / 2:g}] Hz "
+                            f"(Nyquist); got {frequencies_hz!r}")
+    win = scipy.signal.get_window(_window_name(window), sig.size, fftbins=True)
+    return 2.0 * _dft_at(sig * win, fs, freqs) / np.sum(win)
+
+
+def _dft_at(x: np.ndarray, fs: float, freqs_hz: np.ndarray, block: int = 1024) -> np.ndarray:
+    """sum_k x_k e^{-2 pi i f k / fs} at each f: blocks of `block` samples, e^{-i w (t_b + tau)} split into
+    the block start's and the offset's phasor (2 sqrt(N)-ish exponentials instead of N per frequency)."""
+    rows = -(-x.size // block)
+    padded = np.zeros(rows * block)
+    padded[:x.size] = x
+    offsets = np.exp(-2j * np.pi * np.outer(np.arange(block) / fs, freqs_hz))
+    starts = np.exp(-2j * np.pi * np.outer(np.arange(rows) * block / fs, freqs_hz))
+    blocks = padded.reshape(rows, block)
+    return np.sum((blocks @ offsets.real + 1j * (blocks @ offsets.imag)) * starts, axis=0)
+
+
 def peak(x) -> float:
     """Largest absolute value (the mean is not removed)."""
     return float(np.max(np.abs(checks.series("x", x, min_len=1))))

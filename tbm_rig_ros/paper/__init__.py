@@ -17,7 +17,7 @@ Submodules import each other directly, never this `__init__`.
 | `verdicts`         | the paper's claims and the written rules that judge each from the rows    |
 | `model_figures`, `model_table` | `tbm-rig model`: Section 2.1, Figs 5–7, 9–11 from the model alone |
 | `dynamics_figures`, `dynamics_table` | `tbm-rig dynamics`: Figs 12 and 13 from the model alone |
-| `dynamics_stats`   | peak, RMS and 1X-5X over chipping seeds (mean ± sd), tones against their floor |
+| `dynamics_stats`   | peak, RMS and 1X-5X over chipping seeds (mean ± sd), tones by the coherent mean |
 | `dynamics_grid`    | `tbm-rig dynamics --json`: per speed and interference                    |
 | `model_dynamics`   | the paper report's section of the model's own Figs 12/13                 |
 | `plots`            | PNG figures and their CSV (matplotlib imported only when drawing)        |

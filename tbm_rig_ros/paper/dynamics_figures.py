@@ -80,6 +80,11 @@ class VibrationRow:
     order3_roller_pass_mps2: float
     order3_roller_pass_sd_mps2: float
     order3_roller_pass_is_tone: bool
+    """The coherent 3X over the seeds exceeds its noise by ``dynamics_stats.TONE_FACTOR``."""
+    order3_roller_pass_coherent_mps2: float
+    order3_roller_pass_noise_mps2: float
+    """One record's chipping noise at 3X (rms over the seeds), for ``record_s``."""
+    record_s: float
     order3_rotation_mps2: float
     order3_rotation_sd_mps2: float
     paper_order3_mps2: float
@@ -250,8 +255,10 @@ def _vibration_row(um: float, point: PointStats) -> VibrationRow:
     seat, disc = point.sensors["seat_x"], point.sensors["disc_y"]
     i3 = ORDERS.index(3)
     by_pass, by_rot = seat.orders_mps2[OrderBase.ROLLER_PASS][i3], seat.orders_mps2[OrderBase.ROTATION][i3]
+    coherent = seat.coherent_mps2[OrderBase.ROLLER_PASS][i3]
     return VibrationRow(um, len(point.seeds), seat.peak_mps2.mean, seat.peak_mps2.sd, PAPER_FIG13_PEAK_MPS2[um],
                         seat.peak_mps2.contains(PAPER_FIG13_PEAK_MPS2[um]), by_pass.mean, by_pass.sd,
-                        seat.is_tone(OrderBase.ROLLER_PASS, 3), by_rot.mean, by_rot.sd, PAPER_FIG13_3X_MPS2[um],
+                        seat.is_tone(OrderBase.ROLLER_PASS, 3), coherent.coherent_mps2, coherent.noise_mps2,
+                        seat.record_s, by_rot.mean, by_rot.sd, PAPER_FIG13_3X_MPS2[um],
                         by_pass.contains(PAPER_FIG13_3X_MPS2[um]), disc.peak_mps2.mean,
                         disc.orders_mps2[OrderBase.ROLLER_PASS][i3].mean)

@@ -10,7 +10,8 @@ import numpy as np
 from tbm_rig_ros.analysis.table import Column, text_table, write_csv
 from tbm_rig_ros.paper.dynamics_figures import (FIG12_INTERFERENCE_UM, FIG12_LOAD_N, POINT_TOL, GridPoint,
                                                 StabilityRow, VibrationRow)
-from tbm_rig_ros.paper.dynamics_stats import BAND_SD
+from tbm_rig_ros.analysis.hold_signals import OrderBase
+from tbm_rig_ros.paper.dynamics_stats import BAND_SD, TONE_FACTOR, CoherentOrder, chipping_3x_text
 from tbm_rig_ros.paper.published import PAPER_VIBRATION_LOAD_N, PAPER_VIBRATION_SPEED_RPM
 
 STABILITY_COLUMNS = (Column("rpm", 4, ">"), Column("f_pass Hz", 9, ">"), Column("pts/pass", 8, ">"),
@@ -18,7 +19,8 @@ STABILITY_COLUMNS = (Column("rpm", 4, ">"), Column("f_pass Hz", 9, ">"), Column(
                      Column("linear", 9, ">"), Column("f_n/f_pass", 10, ">"), Column("model verdict", 15, gap=2),
                      Column("paper"))
 VIBRATION_COLUMNS = (Column("µm", 4, ">"), Column("peak", 13, ">"), Column("paper", 6, ">"), Column("in", 3, ">"),
-                     Column("3X pass", 15, ">"), Column("tone", 5, ">"), Column("3X rot", 15, ">"),
+                     Column("3X pass", 15, ">"), Column("coherent", 8, ">"), Column("noise", 7, ">"),
+                     Column("tone", 5, ">"), Column("3X rot", 15, ">"),
                      Column("paper", 6, ">"), Column("in", 3, ">"), Column("Y peak", 7, ">"),
                      Column("Y 3X pass", 9, ">"))
 GRID_COLUMNS = (Column("load N", 6, ">"), Column("clear. µm", 9, ">"), Column("rpm", 4, ">"),
@@ -71,13 +73,23 @@ def vibration_text(rows: list[VibrationRow]) -> str:
     head = (f"Fig. 13 — {PAPER_VIBRATION_LOAD_N:.0f} N, {PAPER_VIBRATION_SPEED_RPM:.0f} rpm, fast solver with "
             f"chipping, mean ± sd over {rows[0].seeds} seeds, seat X in the DH5980 band (Y: the disc sensor); "
             f"3X with X = roller pass or X = cutter rotation (the paper does not say); 'in': the paper's number "
-            f"within mean ± {BAND_SD:g} sd; 'tone': the order stands above its noise floor")
+            f"within mean ± {BAND_SD:g} sd; 'coherent': |mean over the seeds of the complex 3X|; 'noise': one "
+            f"{rows[0].record_s:g} s record's chipping noise at 3X (rms, ∝ 1/√T); 'tone': the coherent 3X above "
+            f"{TONE_FACTOR:g}x noise/√seeds")
     return "\n".join([head, text_table(VIBRATION_COLUMNS, [
         [f"{r.interference_um:.0f}", f"{r.peak_mps2:.3f} ± {r.peak_sd_mps2:.3f}", f"{r.paper_peak_mps2:.2f}",
          _yes(r.peak_inside), f"{r.order3_roller_pass_mps2:.4f} ± {r.order3_roller_pass_sd_mps2:.4f}",
+         f"{r.order3_roller_pass_coherent_mps2:.4f}", f"{r.order3_roller_pass_noise_mps2:.4f}",
          _yes(r.order3_roller_pass_is_tone), f"{r.order3_rotation_mps2:.4f} ± {r.order3_rotation_sd_mps2:.4f}",
          f"{r.paper_order3_mps2:.3f}", _yes(r.order3_inside), f"{r.disc_peak_mps2:.3f}",
-         f"{r.disc_order3_roller_pass_mps2:.4f}"] for r in rows])])
+         f"{r.disc_order3_roller_pass_mps2:.4f}"] for r in rows]), _chipping_line(rows)])
+
+
+def _chipping_line(rows: list[VibrationRow]) -> str:
+    r = rows[0]
+    third = CoherentOrder(r.order3_roller_pass_coherent_mps2, r.order3_roller_pass_noise_mps2, r.seeds, r.record_s)
+    return (f"At {r.interference_um:.0f} µm, seat X: "
+            + chipping_3x_text(third, OrderBase.ROLLER_PASS.frequency_hz(PAPER_VIBRATION_SPEED_RPM)))
 
 
 def write_rows_csv(rows: list, path: Path) -> Path:

@@ -3,8 +3,11 @@ order bases, and Fig. 12's bearing exponent with its convergence.
 
 These rows are the model at the paper's vibration cases (5000 N, 20 rpm, 25/30/35 µm), not a
 replay of a bag: mean ± sd over ``dynamics_stats.SEEDS``, the paper's number beside them, and
-whether it falls inside mean ± 2 sd. The findings say whether the interference fit moves the
-orders beyond the seed scatter, and how the disc (Y) differs from the seat (X).
+whether it falls inside mean ± 2 sd. Each order's row states its record length, the coherent amplitude
+over the seeds against its noise (the tone rule of ``dynamics_stats``), one record's chipping noise at
+that bin and the floors on both sides. The findings say whether the interference fit moves the
+orders beyond the seed scatter, how the disc (Y) differs from the seat (X), and at which record
+length chipping alone would give the paper's 3X.
 """
 
 from __future__ import annotations
@@ -17,10 +20,11 @@ from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig
 from tbm_rig_ros.paper.dynamics_figures import (FIG12_INTERFERENCE_UM, FIG12_SPEEDS_RPM, FIG13_DURATION_S,
                                                 bearing_exponent, vibration)
-from tbm_rig_ros.paper.dynamics_stats import BAND_SD, SEEDS, PointStats, SensorStats, Spread
+from tbm_rig_ros.paper.dynamics_stats import (BAND_SD, SEEDS, TONE_FACTOR, PointStats, SensorStats, Spread,
+                                              chipping_3x_text)
 from tbm_rig_ros.paper.plots import Curve, Figure
 from tbm_rig_ros.paper.published import (PAPER_FIG12_CLAIM, PAPER_FIG13_3X_MPS2, PAPER_FIG13_PEAK_MPS2,
-                                         PAPER_VIBRATION_LOAD_N, PAPER_VIBRATION_SPEED_RPM)
+                                         PAPER_OPTIMUM_INTERFERENCE_UM, PAPER_VIBRATION_LOAD_N, PAPER_VIBRATION_SPEED_RPM)
 from tbm_rig_ros.paper.rows import PaperRow
 
 SECTION = "model dynamics"
@@ -52,12 +56,22 @@ def _sensor_rows(profile: str, um: float, sensor: str, stats: SensorStats) -> li
         x_hz = base.frequency_hz(PAPER_VIBRATION_SPEED_RPM)
         for i, k in enumerate(ORDERS):
             paper = PAPER_FIG13_3X_MPS2[um] if seat and k == 3 and base is OrderBase.ROLLER_PASS else None
-            floor = stats.floors_mps2[base][i]
-            tone = "a tone" if stats.is_tone(base, k) else "not above the noise floor"
             rows.append(_row(profile, "Fig. 13b", f"{name} {k}X, X = {base.value} {x_hz:.4g} Hz", op,
                              stats.orders_mps2[base][i], paper, "Fig. 13b, paper's simulation" if paper else "",
-                             f"{tone} (floor at {k + 0.5:g}X: {floor.mean:.3g})"))
+                             _tone_note(stats, base, k)))
     return rows
+
+
+def _tone_note(stats: SensorStats, base: OrderBase, k: int) -> str:
+    i = ORDERS.index(k)
+    c = stats.coherent_mps2[base][i]
+    below, above = stats.floors_below_mps2[base][i].mean, stats.floors_above_mps2[base][i].mean
+    verdict = "a tone" if stats.is_tone(base, k) else f"no tone (under {TONE_FACTOR:g}x its noise)"
+    cross = "above both" if stats.above_floors(base, k) else "not above both"
+    return (f"{verdict}: coherent over {c.n} seeds {c.coherent_mps2:.3g} against its noise "
+            f"{c.coherent_noise_mps2:.2g}; one {stats.record_s:g} s record's chipping noise at this bin "
+            f"{c.noise_mps2:.2g} (rms, ∝ 1/√T); floors at {k - 0.5:g}X / {k + 0.5:g}X {below:.3g} / {above:.3g} "
+            f"({cross})")
 
 
 def _interference_finding(profile: str, stats: dict[float, PointStats]) -> str:
@@ -74,6 +88,13 @@ def _interference_finding(profile: str, stats: dict[float, PointStats]) -> str:
                 f"roller scatter move the hub almost alike, and the rock contact (~8e6 N/m) rather than the pair "
                 f"(~4e9 N/m) sets the stiffness through which they load the rig")
     return f"model dynamics ({profile} profile): the interference fit moves seat X's 3X (X = roller pass): {text} m/s²"
+
+
+def _chipping_finding(profile: str, stats: dict[float, PointStats]) -> str:
+    um = PAPER_OPTIMUM_INTERFERENCE_UM if PAPER_OPTIMUM_INTERFERENCE_UM in stats else min(stats)
+    third = stats[um].sensors["seat_x"].coherent_mps2[OrderBase.ROLLER_PASS][ORDERS.index(3)]
+    return (f"model dynamics ({profile} profile, {um:.0f} µm): seat X, X = roller pass: "
+            + chipping_3x_text(third, OrderBase.ROLLER_PASS.frequency_hz(PAPER_VIBRATION_SPEED_RPM)))
 
 
 def _y_finding(profile: str, stats: dict[float, PointStats]) -> str:
@@ -117,6 +138,7 @@ def model_dynamics(rigs: dict[str, RigParameters], seeds: tuple[int, ...] = SEED
         rows += [r for um, point in stats.items() for sensor, st in point.sensors.items()
                  for r in _sensor_rows(profile, um, sensor, st)]
         figures += figs
-        findings += [_interference_finding(profile, stats), _y_finding(profile, stats)]
+        findings += [_interference_finding(profile, stats), _y_finding(profile, stats),
+                     _chipping_finding(profile, stats)]
     exp_rows, exp_figure = exponent_rows(next(iter(rigs.values())))
     return rows + exp_rows, figures + [exp_figure], findings

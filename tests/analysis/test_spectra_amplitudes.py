@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from tbm_rig_ros.analysis.errors import AnalysisError
-from tbm_rig_ros.analysis.spectra import (amplitude_spectrum, order_amplitudes, peak, rms,
+from tbm_rig_ros.analysis.spectra import (amplitude_spectrum, complex_amplitudes, order_amplitudes, peak, rms,
                                           tone_amplitude)
 
 FS_HZ = 1000.0
@@ -82,3 +82,21 @@ def test_peak_is_largest_absolute_value():
 def test_bad_arguments_raise_naming_the_argument(call, name):
     with pytest.raises(AnalysisError, match=f"'{name}'"):
         call()
+
+
+@pytest.mark.parametrize("window", ["hann", "boxcar", "flattop"])
+def test_complex_amplitude_reads_amplitude_and_phase_off_the_bin_grid(window):
+    """A cos(2 pi f t + phi) at f = 12.37 Hz (not a bin of the 10 s record) reads A e^{i phi}; a second tone
+    30 Hz away leaks in by < 1e-4 of its amplitude (hann: the sidelobes fall as 1/d^3)."""
+    t = _t()
+    x = 1.5 * np.cos(2 * np.pi * 12.37 * t + 0.8) + 0.7 * np.cos(2 * np.pi * 42.1 * t - 1.1)
+    c = complex_amplitudes(x, FS_HZ, [12.37, 42.1], window)
+    tol = 1e-3 if window == "hann" else 0.02   # boxcar: sinc sidelobes of the other tone
+    assert abs(c[0] - 1.5 * np.exp(0.8j)) < tol * 1.5
+    assert abs(c[1] - 0.7 * np.exp(-1.1j)) < tol * 1.5
+
+
+@pytest.mark.parametrize("frequencies", [[0.0], [600.0], [], [float("nan")]])
+def test_complex_amplitude_refuses_frequencies_outside_zero_to_nyquist(frequencies):
+    with pytest.raises(AnalysisError, match="frequencies_hz"):
+        complex_amplitudes(np.ones(100), FS_HZ, frequencies)

@@ -12,6 +12,7 @@ import json
 import pytest
 
 from tbm_rig_ros.cli import main
+from tbm_rig_ros.paper.published import PAPER_FIG13_3X_MPS2
 
 
 def _run(args: list[str]) -> tuple[int, str]:
@@ -58,7 +59,8 @@ def test_fig13_rows_carry_seed_statistics_and_both_sensors(dynamics_output):
     for r in vibration:
         assert int(r["seeds"]) == 2 and float(r["peak_sd_mps2"]) > 0.0
         assert float(r["disc_peak_mps2"]) != pytest.approx(float(r["peak_mps2"]), rel=0.05)   # Y is not X
-        assert r["order3_roller_pass_is_tone"] == "False"   # physical: the 3X tone is below the chipping floor
+        assert r["order3_roller_pass_is_tone"] == "False"   # physical: the 3X tone is below the chipping noise
+        assert float(r["record_s"]) == 3.0 and float(r["order3_roller_pass_noise_mps2"]) > 0.0
 
 
 def test_figures_written(dynamics_output):
@@ -81,7 +83,12 @@ def test_json_gives_exponent_class_and_orders_per_point():
     orders = seat["orders_mps2"]["roller pass"]
     assert [o["order"] for o in orders] == [1, 2, 3, 4, 5]
     assert orders[2]["frequency_hz"] == pytest.approx(3 * 3.779, abs=0.01)
-    assert orders[2]["tone"] and orders[2]["mean"] > 2 * orders[2]["floor_mean"]   # the paper profile's 3X tone
+    third = orders[2]   # the paper profile's 3X tone: coherent over the seeds, above the floors on both sides
+    assert third["tone"] and third["coherent_mps2"] > 3 * third["coherent_noise_mps2"] and third["above_floors"]
+    assert third["record_s"] == 4.0 and third["noise_mps2"] > 0.0
+    assert third["mean"] > 2 * max(third["floor_below_mean"], third["floor_above_mean"])
+    assert "false-alarm rate" in data["tone_rule"]
+    assert data["paper_3x_mps2"] == [min(PAPER_FIG13_3X_MPS2.values()), max(PAPER_FIG13_3X_MPS2.values())]
     assert {"peak_mps2", "rms_mps2"} <= set(point["sensors"]["disc_y"])
 
 

@@ -74,6 +74,17 @@ def paper_profile_points():
             for um in (25.0, 30.0, 35.0)}
 
 
+def test_the_geometric_tones_are_phase_locked_across_chipping_seeds(paper_profile_points):
+    """Only the chipping changes with the seed: the paper profile's 3X (waviness) has the same phase in every
+    record, so the modulus of the mean complex amplitude equals the mean modulus (a random phase would shrink it
+    by 1/sqrt(2) at 2 seeds), and it is a tone under the coherent rule."""
+    for point in paper_profile_points.values():
+        seat = point.sensors["seat_x"]
+        third = seat.coherent_mps2[OrderBase.ROLLER_PASS][2]
+        assert third.coherent_mps2 == pytest.approx(seat.orders_mps2[OrderBase.ROLLER_PASS][2].mean, rel=0.05)
+        assert seat.is_tone(OrderBase.ROLLER_PASS, 3) and third.record_s == 8.0
+
+
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "Fig. 13b: the paper's 3X dips at the optimum, 0.494 -> 0.452 -> 0.497 m/s² over 25/30/35 um (30 um lies "
     "0.0435 below the mean of the others); the paper profile, fitted on 0.484 at 30 um, gives 0.484 at all three "
@@ -95,7 +106,8 @@ def test_the_paper_profile_peak_is_the_papers(paper_profile_points):
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "Fig. 17b: the experiment's 3X is 0.484 m/s²; the physical profile's cone waviness (0.033 um at 3Z±1 lobes, "
-    "assumed) through the rock contact gives a 3X tone of ~5e-4 m/s², under a chipping floor of ~0.04 m/s²"))
+    "assumed) through the rock contact gives a 3X tone of ~5e-4 m/s² (chipping off), under the chipping noise at "
+    "that bin: ~0.03 m/s² rms in one 18 s record, the spectrum peak there reading ~0.045"))
 def test_the_physical_profile_reaches_the_experiments_3x():
     point = point_statistics(RigParameters(), 5000.0, 20.0, 30.0, seeds=(0, 1), duration_s=10.0)
     assert point.sensors["seat_x"].orders_mps2[OrderBase.ROLLER_PASS][2].contains(0.484)

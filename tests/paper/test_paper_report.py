@@ -268,6 +268,9 @@ def test_the_model_dynamics_section(tmp_path):
     assert any(f.startswith("model dynamics (physical profile): the interference fit") for f in report.findings)
     paper_tone = [r for r in rows if "paper profile" in r.model_variant and r.quantity.startswith("seat X 3X, X = roller")]
     assert len(paper_tone) == 3 and all("a tone" in r.note for r in paper_tone)
+    assert all("one 3 s record's chipping noise at this bin" in r.note for r in paper_tone)
+    assert any(f.startswith("model dynamics (physical profile, 30 µm): seat X, X = roller pass: chipping alone")
+               and "would read the paper's" in f for f in report.findings)
     assert any("the disc (Y) differs from the seat (X)" in f for f in report.findings)
     html = (tmp_path / "out" / "report.html").read_text(encoding="utf-8")
     assert "Model dynamics at the paper&#x27;s cases" in html and 'alt="model_fig12_exponent_convergence"' in html
