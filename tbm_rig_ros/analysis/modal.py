@@ -1,8 +1,7 @@
 """Output-only modal identification of the rig from an operating record: FDD peaks, EFDD damping.
 
-Written here in numpy/scipy: no operational-modal-analysis library is installed in the project's
-environment (pyoma-2, koma-python, sdypy-ema exist on PyPI but are not dependencies), and the
-method is short. Brincker, Zhang & Andersen, "Modal identification of output-only systems using
+Written here in numpy/scipy (the method is short; pyOMA2, PyPI pyoma-2, is a test requirement
+only, the check below). Brincker, Zhang & Andersen, "Modal identification of output-only systems using
 frequency domain decomposition" (2001), and Brincker, Ventura & Andersen, "Damping estimation by
 frequency domain decomposition" (2001):
 
@@ -44,6 +43,19 @@ frequency domain decomposition" (2001):
    (``COMPLETION_PASSES``) with the lines outside the bell filled by the SDOF spectrum of the
    previous estimate, scaled to the bell; it settles in one pass (+2 % on average over twelve
    records of that mode).
+
+Checked against pyOMA2 1.4.3 on the same records (``tests/analysis/test_modal_vs_pyoma2.py``; ten
+seeds of the synthetic record, four of the emulator's). Synthetic, three channels, 20 Hz zeta 0.02
+and 45 Hz zeta 0.03: frequencies within 0.3 % of the truth (pyOMA2's SSI 0.3 %, its EFDD 0.8 %),
+damping -9 .. +14 % (its SSI-cov -9 .. +8 %), MAC >= 0.9998 with the truth and with its FDD and SSI.
+pyOMA2's EFDD as shipped reads +69 .. +101 % damping (its bell is sqrt(s1)); the same code given s1
+reads -2 .. +17 %, within 7 % of this module. The emulator's record (light model, default structure,
+120 s, seed 0): here 18.06 Hz zeta 0.053, 180.2 Hz 0.050, 321.6 Hz 0.061; pyOMA2's SSI 18.09 / 0.053,
+23.96 / 0.050, 180.07 / 0.049, 320.9 / 0.039. Two weaknesses show there (strict xfails): the 24 Hz
+mode next to the 18 Hz one is not picked (only peaks of s1 are), and the 320 Hz mode's damping reads
++52 .. +60 % over pyOMA2's SSI, its shape a MAC of 0.93 with the structure's: its bell holds the 180 Hz mode's tail in the seat channel, which
+rings in the correlation's first extrema (fitted over 0.5 .. 0.1 instead of ``FIT_RANGE`` it reads
+0.044); pyOMA2's EFDD skips the first three extrema, its SSI separates the modes.
 
 Output-only identification gives frequencies, damping ratios and relative shapes, never modal
 masses: ``structure_from_identification`` replaces only natural_frequency_hz and damping_ratio of
