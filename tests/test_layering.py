@@ -83,7 +83,7 @@ THIRD_PARTY: dict[str, set[str]] = {
     "plc": {"yaml"},
     "sensors": {"numpy", "scipy"},
     "analysis": {"numpy", "scipy"},
-    "paper": {"numpy", "scipy", "matplotlib"},
+    "paper": {"numpy", "scipy", "matplotlib", "SALib"},   # SALib: the sensitivity study (paper.sensitivity)
 }
 
 # The only modules that may import by name at run time (importlib.import_module, __import__,

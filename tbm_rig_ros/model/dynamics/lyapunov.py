@@ -40,7 +40,8 @@ from .system import (EXPONENT, P_CAGE_0, P_CAGE_W, P_CLEAR, P_COS_A, P_CX, P_CY,
                      P_Z, STATE_SIZE, TWO_PI, DynamicsConfig, _offset, _roller_angle, bearing_force, model_params)
 from .system import rhs as bearing_rhs   # the hub on its bearings is the whole 6-state model
 
-__all__ = ["BEARING_STATES", "LyapunovResult", "bearing_jacobian", "bearing_lyapunov", "bearing_rhs",
+__all__ = ["BEARING_STATES", "LyapunovResult", "bearing_exponent_linearised", "bearing_jacobian", "bearing_lyapunov",
+           "bearing_rhs",
            "bearing_stiffness", "bearing_stiffness_central", "lyapunov_spectrum_qr"]
 
 BEARING_STATES = STATE_SIZE   # the hub on its bearings: the whole dynamic model
@@ -311,6 +312,13 @@ def bearing_lyapunov(config: DynamicsConfig, duration_s: float, *, seed: int = 0
                           float(running[n_record // 2 - 1]), t_series, l_series, h, interval,
                           n_transient * interval, rate, eigenvalues, trace, fn_hz, str(jacobian),
                           bool(bearing_errors), int(seed))
+
+
+def bearing_exponent_linearised(config: DynamicsConfig, fs: float = 20000.0) -> float:
+    """Largest real part of the hub-on-bearings Jacobian's eigenvalues at the quasi-static start (1/s):
+    the linearised exponent ``bearing_lyapunov`` reports as ``linearised_rate`` (no QR run)."""
+    p, s0 = _bearing_model(config, 0.01, float(fs), 0, True)
+    return _linearised(p, s0)[0]
 
 
 def _linearised(p: np.ndarray, s0: np.ndarray) -> tuple[float, tuple[complex, ...], float]:

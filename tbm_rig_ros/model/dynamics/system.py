@@ -82,7 +82,10 @@ class DynamicsConfig:
     rock: RockParameters | None = param(None, Kind.ASSUMED, "None: the rig's rock under its cutter radius")
     clearance_m: float | None = param(None, Kind.ASSUMED, "None: the cold mounted clearance of the pair")
     bearing_damping_ratio: float = param(
-        0.02, Kind.TEXTBOOK, "rolling-bearing contact damping ratio, 0.01-0.05 typical (docs/physics.md §5); 0.02")
+        0.02, Kind.ASSUMED, "rolling-bearing contact damping ratio, an estimate inside the 0.01-0.05 that "
+        "texts give as typical (docs/physics.md §5); the bearing's linearised exponent is -zeta omega of its "
+        "slowest mode, so this input sets it", plausible=(0.01, 0.05),
+        why="0.01-0.05: the typical range of rolling-bearing contact damping (docs/physics.md §5)")
     include_rolling_force: bool = param(True, Kind.ASSUMED, "model switch: CSM rolling force included")
     include_chipping: bool = param(True, Kind.ASSUMED, "model switch: chipping fluctuation included")
 
