@@ -47,7 +47,9 @@ frequency domain decomposition" (2001):
 
 Output-only identification gives frequencies, damping ratios and relative shapes, never modal
 masses: ``structure_from_identification`` replaces only natural_frequency_hz and damping_ratio of
-the nearest base mode (``match_modes``) and keeps the base's masses and shape coefficients.
+the nearest base mode (``match_modes``) and keeps the base's masses and shape coefficients. A
+replaced rock-contact mode (``structure``: ``stiffness_from: rock_contact``) keeps the identified
+frequency at every load: one record gives one load's frequency.
 """
 
 from __future__ import annotations
@@ -538,7 +540,9 @@ class ModeMatching:
 def match_modes(modes: Sequence[IdentifiedMode], base: RigStructure,
                 max_frequency_ratio: float = MAX_FREQUENCY_RATIO) -> ModeMatching:
     """Each identified mode to the nearest base mode in log-frequency, each base mode at most once,
-    within ``max_frequency_ratio``; the closest pairs first."""
+    within ``max_frequency_ratio``; the closest pairs first. A base mode on the rock contact is matched
+    at its file frequency (the packaged cutterhead mode's value at 5 kN); pass
+    ``base.at_rock_stiffness(k_rock)`` for the record's load."""
     pairs = sorted((abs(math.log(m.frequency_hz / b.natural_frequency_hz)), i, j)
                    for i, m in enumerate(modes) for j, b in enumerate(base.modes))
     taken: dict[int, int] = {}
@@ -560,9 +564,10 @@ def _replaced(mode: RigMode, identified: IdentifiedMode, source: str) -> RigMode
     prov = Provenance(Kind.CHOSEN_TO_MATCH, f"{source}; MAC bell {identified.mac_width_hz:.2f} Hz")
     kept = {k: v for k, v in mode.provenance.items() if k not in ("natural_frequency_hz", "damping_ratio")}
     provenance = {**kept, "natural_frequency_hz": prov, "damping_ratio": prov}
-    try:
+    try:   # an identified frequency is the record's: a rock-contact mode keeps it, no longer follows the load
         return dataclasses.replace(mode, natural_frequency_hz=float(identified.frequency_hz),
-                                   damping_ratio=float(identified.damping_ratio), provenance=provenance)
+                                   damping_ratio=float(identified.damping_ratio), provenance=provenance,
+                                   stiffness_from="")
     except ModelInputError as exc:
         raise AnalysisError(f"the mode identified at {identified.frequency_hz:.3f} Hz cannot replace base mode "
                             f"{mode.name!r}: {exc}") from None

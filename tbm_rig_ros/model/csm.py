@@ -10,12 +10,12 @@ The rig imposes the normal load (2-8 kN), so the penetration is the unknown: ``p
 solves Fn(p) = F. Fn grows monotonically with phi up to phi ~ 1.3 rad; the search is bracketed
 below ``MAX_CONTACT_ANGLE_RAD``.
 
-Assumptions (physical guesses, stated once): the cutter radius equals the rig's rolling radius
-(``RigParameters.mounting_radius_m``, 0.115 m: the cutter rolls on the rock without slip at the
-outer-ring speed), a 6 mm constant-section tip, 40 mm spacing and a medium sandstone
-(sigma_c 50 MPa, sigma_t 4 MPa). That gives p = 0.20 mm at 5 kN (0.013 mm at 2 kN, 0.83 mm at 8 kN:
-p ~ Fn^3) and RC = 0.0072 / 0.028 / 0.057 at 2 / 5 / 8 kN (RC ~ Fn^1.5, so the rolling work
-RC Fn v ~ Fn^2.5).
+Assumptions (physical guesses, stated once): a 6.5-inch disc (``RIG_CUTTER_RADIUS_M``, 82.55 mm:
+the cutter rolls on the rock without slip at the outer-ring speed), a 6 mm constant-section tip,
+40 mm spacing and a medium sandstone (sigma_c 50 MPa, sigma_t 4 MPa). That gives p = 0.33 mm at
+5 kN (0.021 mm at 2 kN, 1.36 mm at 8 kN: p ~ Fn^3) and RC = 0.011 / 0.043 / 0.087 at 2 / 5 / 8 kN
+(RC ~ Fn^1.5, so the rolling work RC Fn v ~ Fn^2.5); the rock contact's slope dFn/dp is
+3.2e7 / 5.0e6 / 1.9e6 N/m (it falls with the load, dFn/dp ~ Fn/(3p)).
 
 This module is pure (no numba): ``heat`` uses it for the rock's rolling work, ``dynamics.rock``
 re-exports it for the dynamic model.
@@ -34,7 +34,8 @@ from scipy.optimize import brentq
 from .errors import ModelInputError, require_in_range
 from .provenance import Kind, param
 
-__all__ = ["CutterForces", "MAX_CONTACT_ANGLE_RAD", "RockParameters", "RockTangent", "csm_forces",
+__all__ = ["CUTTER_RADIUS_PLAUSIBLE_M", "CUTTER_RADIUS_WHY", "CutterForces", "MAX_CONTACT_ANGLE_RAD",
+           "RIG_CUTTER_RADIUS_M", "RockParameters", "RockTangent", "csm_forces",
            "csm_rolling_coefficient", "penetration_for_normal_force", "resultant_angle_rad",
            "rock_tangent", "rock_under_cutter", "rolling_force_fluctuation"]
 
@@ -42,6 +43,15 @@ MAX_CONTACT_ANGLE_RAD = 1.2
 """Upper end of the penetration search (Fn(phi) peaks near 1.3 rad)."""
 CSM_COEFFICIENT = 2.12
 """Rostami's empirical constant of the CSM base pressure (textbook)."""
+RIG_CUTTER_RADIUS_M = 0.08255
+"""The rig's disc: 6.5 inch (165.1 mm), the smallest standard disc-cutter size (17 inch, 432 mm,
+is the standard TBM disc). ASSUMED: the paper gives no disc diameter; its cutter runs on a 32006X
+pair (30 mm bore, 55 mm cups), about a quarter of a 17-inch cutter's bearings, and the hub and
+ring estimate of ``thermal`` (a ~160 mm ring) fit a 6.5-inch disc. One place for the number:
+``RigParameters.cutter_radius_m`` and ``RockParameters.cutter_radius_m`` take it as default."""
+CUTTER_RADIUS_PLAUSIBLE_M = (0.05, 0.216)
+CUTTER_RADIUS_WHY = ("a 100 mm laboratory disc (0.05 m) up to the standard 17-inch TBM disc (0.216 m); "
+                     "the 30 mm bore pair makes the lower half likelier")
 ROLLING_COEFFICIENT_LOAD_QUANTUM_N = 0.01
 """Load resolution of the cached rolling coefficient."""
 
@@ -55,7 +65,9 @@ class RockParameters:
     compressive_strength_pa: float = param(50e6, Kind.ASSUMED, "medium sandstone; the paper names no rock")
     tensile_strength_pa: float = param(4e6, Kind.ASSUMED, "medium sandstone (~sigma_c / 12)")
     spacing_m: float = param(0.04, Kind.ASSUMED, "one cutter on the rig; a typical TBM cutter spacing")
-    cutter_radius_m: float = param(0.115, Kind.ASSUMED, "= RigParameters.cutter_radius_m (rock_under_cutter)")
+    cutter_radius_m: float = param(RIG_CUTTER_RADIUS_M, Kind.ASSUMED, "= RigParameters.cutter_radius_m "
+                                   "(rock_under_cutter; csm.RIG_CUTTER_RADIUS_M: a 6.5-inch disc)",
+                                   plausible=CUTTER_RADIUS_PLAUSIBLE_M, why=CUTTER_RADIUS_WHY)
     tip_width_m: float = param(6e-3, Kind.ASSUMED, "constant-section tip of a small disc")
     pressure_distribution_psi: float = param(0.1, Kind.TEXTBOOK, f"{_ROSTAMI}: psi ~ 0.1 for sharp CCS cutters")
 

@@ -66,7 +66,8 @@ class ExcitationParameters:
       it: peak / mean force about 1.2-1.3, a lab cut at sub-mm penetration (CSM: 1.5-3 when deep).
     * ``chip_drop_time_s`` 5 ms: unloading time of the crushed zone as a chip breaks away.
     * ``crush_rms_fraction`` 0.002 of F_n, ``crush_correlation_length_m`` 1 mm (grain size).
-    * ``hub_mass_kg`` 3: the hub and ring riding on the bearings (same as the thermal estimate).
+    * ``hub_mass_kg`` 3: the hub and ring riding on the bearings (the thermal hub node's estimate,
+      ``ThermalParameters.hub_bare_mass_kg`` plus ``thermal.disc_ring_mass_kg``: 2.98 kg, rounded).
     """
 
     chip_length_m: float = param(0.06, _A, "mean rolled distance between major chips, a guess "
@@ -79,7 +80,7 @@ class ExcitationParameters:
     crush_rms_fraction: float = param(0.002, _A, "crushing noise RMS / F_n, a guess")
     crush_correlation_length_m: float = param(1e-3, _A, "crushing correlation length ~ rock grain size, a guess")
     hub_mass_kg: float = param(3.0, _A, "hub and ring on the bearings, estimated from their size "
-                               "(same estimate as ThermalParameters.hub_mass_kg)")
+                               "(the thermal hub node: hub_bare_mass_kg + disc_ring_mass_kg, 2.98 kg, rounded)")
 
     def __post_init__(self) -> None:
         require_positive("chip_length_m", self.chip_length_m)

@@ -29,7 +29,7 @@ boundary-lubricated at this speed), so the bearing friction is ~0.6-3 W for the 
 the rock's rolling work at high load, and the part that depends on the fit.
 
 Rock rolling work: P = RC Fn v, v = omega R_mount, with RC = Froll / Fn from the project's CSM
-(``csm``: 0.0072 / 0.028 / 0.057 at 2 / 5 / 8 kN, so P ~ Fn^2.5); the share ``rock_heat_fraction``
+(``csm``: 0.011 / 0.043 / 0.087 at 2 / 5 / 8 kN under the 6.5-inch disc, so P ~ Fn^2.5); the share ``rock_heat_fraction``
 enters the cutter at the disc ring, i.e. the hub node (the rest goes into the rock and the chips).
 
 ``HeatParameters.heat_scale`` and ``load_independent_torque_n_m`` are 1 and 0 (physical); the

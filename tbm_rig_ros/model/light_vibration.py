@@ -3,7 +3,8 @@
 The rock's chipping and crushing force and the bearing's varying-compliance force
 (``excitation.ExcitationGenerator``) act along the load at the cutter, the rolling force follows
 them in the CSM ratio Froll / Fn, and the path's ring runout and rock-path height act as blocked
-forces (``periodic``), all on the rig structure (``vibration.StructureFilter``). The bearing's
+forces (``periodic``), all on the rig structure (``vibration.StructureFilter``; its rock-contact
+mode on the rock's slope at each step's load). The bearing's
 waviness and roller scatter need the roller law: only the dynamics model (``dynamics.drive``)
 carries them. Sample k of the run is at k / fs; the cutter and head angles carry across blocks,
 and the structure starts at rest in its static deflection under the first sample's force.
@@ -41,20 +42,23 @@ class LightVibration:
         force = self._excitation.force_n(first_sample, count, excitation)
         load, rock = op.radial_load_n, self.params.rock
         angles = self._angles(op.speed_rpm, count)
-        fx, fy = force, np.zeros_like(force)
+        fx, fy, k_rock = force, np.zeros_like(force), 0.0
         if load > 0.0 and count > 0:
             tangent = rock_tangent(rock, load)
-            k_c = blocked_stiffness_n_per_m(tangent.normal_stiffness_n_per_m, pair_radial_n_per_m)
+            k_rock = tangent.normal_stiffness_n_per_m
+            k_c = blocked_stiffness_n_per_m(k_rock, pair_radial_n_per_m)
             blocked = k_c * path_error_m(self.params.periodic, *angles)
             fx, fy = force + blocked, csm_rolling_coefficient(rock, load) * force + tangent.rolling_slope * blocked
-        return self._structured(fx, fy)
+        return self._structured(fx, fy, np.array([fx.size]), np.array([k_rock]))
 
-    def _structured(self, fx: np.ndarray, fy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The forces through the rig's modes; the structure starts at rest in its static deflection."""
+    def _structured(self, fx: np.ndarray, fy: np.ndarray, counts: np.ndarray,
+                    rock_n_per_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The forces through the rig's modes (the rock-contact modes on each block's rock slope); the
+        structure starts at rest in its static deflection."""
         if fx.size and self._reference is None:
             self._reference = (float(fx[0]), float(fy[0]))
         ref = self._reference or (0.0, 0.0)
-        return self._structure(fx - ref[0], fy - ref[1])
+        return self._structure.runs(fx - ref[0], fy - ref[1], counts, rock_n_per_m)
 
     def segments(self, segments: Sequence[LightSegment]) -> tuple[np.ndarray, np.ndarray]:
         """Seat X and disc Y of consecutive segments, concatenated: the same samples as one call per
@@ -63,13 +67,13 @@ class LightVibration:
         force = self._excitation.forces_n([(s.first_sample, s.sample_count, s.excitation) for s in segments])
         cutter, head = self._angles.segments([s.op.speed_rpm for s in segments], counts)
         rock = self.params.rock
-        coefficients = np.zeros((len(segments), 4))  # loaded, k_c, dFroll/dFn of the force, of the blocked force
+        coefficients = np.zeros((len(segments), 5))  # loaded, k_c, dFroll/dFn of the force and the blocked force, k_rock
         for row, s in zip(coefficients, segments):
             load = s.op.radial_load_n
             if load > 0.0 and s.sample_count > 0:
                 tangent = rock_tangent(rock, load)
                 row[:] = (1.0, blocked_stiffness_n_per_m(tangent.normal_stiffness_n_per_m, s.pair_radial_n_per_m),
-                          csm_rolling_coefficient(rock, load), tangent.rolling_slope)
+                          csm_rolling_coefficient(rock, load), tangent.rolling_slope, tangent.normal_stiffness_n_per_m)
         loaded = np.repeat(coefficients[:, 0] == 1.0, counts)
         fx, fy = force.copy(), np.zeros_like(force)
         if loaded.any():
@@ -77,7 +81,7 @@ class LightVibration:
             blocked = k_c * path_error_m(self.params.periodic, cutter[loaded], head[loaded])
             fx[loaded] = force[loaded] + blocked
             fy[loaded] = roll * force[loaded] + slope * blocked
-        return self._structured(fx, fy)
+        return self._structured(fx, fy, counts, coefficients[:, 4])
 
 
 class LightSegment(NamedTuple):

@@ -21,7 +21,7 @@ then predicts the other seven values of Figs 5/6.
 Heat. One heat factor cannot hit both roller values: the rock's rolling work grows like F^2.5 (CSM
 rolling coefficient ~F^1.5), so the physical heat is tiny at 2000 N and the paper's roller rises (17.2
 and 33.0 K above 22 C) need a second named number, a load-independent drag torque at the rollers
-(11.0 N m, 23 W at 20 rpm). The scale comes out about 2: the physical load-dependent heat gives only
+(11.6 N m, 24 W at 20 rpm). The scale comes out about 1.9: the physical load-dependent heat gives only
 about half of the paper's +15.87 K from 2000 to 8000 N.
 
 Displacement. One displacement factor cannot reproduce Fig. 11 (proof in ``thermal_displacement``: the
@@ -66,18 +66,23 @@ __all__ = [
 STIFFNESS_FACTOR_PAPER = 3.7856219669095013
 """Multiplies the reported per-contact stiffness k = dQ/d delta (the Figs 5/6 quantities) and nothing else."""
 
-HEAT_SCALE_PAPER = 2.0288686187612703
+# Refitted (issue 26, part 7): the 6.5-inch disc raises the CSM rock heat (RC 0.043 at 5 kN, was 0.028)
+# and the disc ring now follows the cutter radius. Before: 2.0288686187612703, 11.000079981193455,
+# 0.09511778140544068, 0.06185885548894332.
+HEAT_SCALE_PAPER = 1.8635627381269957
 """Multiplies the physical heat sources."""
-LOAD_INDEPENDENT_TORQUE_PAPER_N_M = 11.000079981193455
+LOAD_INDEPENDENT_TORQUE_PAPER_N_M = 11.551564904107785
 """Load-independent drag torque (N m), its heat at the rollers."""
-SHAFT_LEVER_PAPER_M = 0.09511778140544068
+SHAFT_LEVER_PAPER_M = 0.09519967674405047
 """Effective length of the shaft's thermal displacement (m)."""
-CONE_LEVER_PAPER_M = 0.06185885548894332
+CONE_LEVER_PAPER_M = 0.0619131819539357
 """Effective length of the cone's thermal displacement (m)."""
 REFERENCE_TEMPERATURE_PAPER_C = 22.0
 """Reference temperature of the fit and ambient of the profile's curves (°C); not fitted."""
 
-BEARING_PATH_FACTOR_PAPER = 1071.7739726561201
+# Refitted (issue 26, part 7): the path's drawn phases, the 6.5-inch disc's softer rock contact and the
+# cutterhead mode on it (15 Hz at 5 kN, was 18). Before: 1071.7739726561201.
+BEARING_PATH_FACTOR_PAPER = 607.2354171134348
 """Multiplies the blocked force of the bearing's geometric errors on the rig structure."""
 
 _BY = "by paper/profile_fit.py"

@@ -9,7 +9,7 @@ from tbm_rig_ros import rig_ranges as R
 
 from .catalogue import BEARING_32006X, BEARING_STEEL, BearingGeometry, Material
 from .contact import ContactParameters
-from .csm import rock_under_cutter
+from .csm import CUTTER_RADIUS_PLAUSIBLE_M, CUTTER_RADIUS_WHY, RIG_CUTTER_RADIUS_M, rock_under_cutter
 from .errors import ModelInputError, require_in_range
 from .excitation import ExcitationParameters
 from .heat import HeatParameters
@@ -67,8 +67,11 @@ class RigParameters:
     periodic: PeriodicForcing = field(default_factory=PeriodicForcing)
     mounting_radius_m: float = param(0.115, Kind.MEASURED_IN_PAPER,
                                      "Table 2 (Sec. 4): cutter mounting radius 95-135 mm; 115 mm is its middle")
-    cutter_radius_m: float = param(0.115, Kind.ASSUMED, "the paper gives no disc diameter; taken equal to the "
-                                   "middle mounting radius (a 230 mm disc: the head turns once per cutter turn)")
+    cutter_radius_m: float = param(RIG_CUTTER_RADIUS_M, Kind.ASSUMED, "the paper gives no disc diameter: a 6.5-inch "
+                                   "(165 mm) disc, the smallest standard size, for a cutter on a 30 mm bore pair "
+                                   "(csm.RIG_CUTTER_RADIUS_M); not the mounting radius: the head turns "
+                                   "R_cutter / R_mount = 0.72 times per cutter turn",
+                                   plausible=CUTTER_RADIUS_PLAUSIBLE_M, why=CUTTER_RADIUS_WHY)
     sample_rate_hz: float = param(20000.0, Kind.CHOICE, "simulation sample rate, a choice: 10x the DH5980's "
                                   "2000 Hz upper band edge (Sec. 4)")
     seed: int = param(0, Kind.CHOICE, "default random seed, an arbitrary choice (not a physical quantity)")

@@ -13,6 +13,11 @@ Four sources, each with its own parameters, provenance and switch:
 * **roller-diameter scatter**: one fixed deviation per roller (drawn once from
   ``geometry_seed``, mean removed: a common offset is a clearance change): cage orders.
 
+Every phase (phi_n of the runout and of the rock path, one per lobe number of the waviness) is drawn
+once from ``geometry_seed``, uniformly in [0, 2 pi) (``forcing_phases``): one bearing, ring and rock
+block, the same for every chipping seed (``RigParameters.seed``). Equal phases would make the runout
+and the rock path add coherently wherever the head's orders meet the cutter's.
+
 The last two enter the roller law (``dynamics.system``): the hub's quasi-static displacement
 under the load then carries them, with the bearing's own varying compliance, as the bearing
 error e_b(t) (the displacement beyond what the load change explains). Every error e acts on the
@@ -28,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
@@ -35,17 +41,22 @@ import numpy as np
 from .errors import ModelInputError, require_in_range
 from .provenance import Kind, param
 
-__all__ = ["PathAngles", "PeriodicForcing", "WAVINESS_TABLE_SIZE", "blocked_stiffness_n_per_m", "path_error_m",
-           "roller_offsets_m", "waviness_table_m"]
+__all__ = ["ForcingPhases", "MAX_ORDERS", "PathAngles", "PeriodicForcing", "WAVINESS_TABLE_SIZE",
+           "blocked_stiffness_n_per_m", "forcing_phases", "path_error_m", "roller_offsets_m", "waviness_table_m"]
 
 WAVINESS_TABLE_SIZE = 8192
 """Samples of the waviness over one turn of the cone (>= 60 per lobe at 5Z + 1 lobes)."""
 _A = Kind.ASSUMED
+MAX_ORDERS = 10
+"""Most orders of one error series (a phase is drawn for each, used or not: adding an order keeps
+the other orders' phases)."""
+PHASE_STREAM = 1
+"""The phases' stream of ``geometry_seed`` (the roller draw uses the seed itself)."""
 
 
 def _harmonics(name: str, values: tuple[float, ...], high_um: float) -> None:
-    if not isinstance(values, tuple) or len(values) > 10:
-        raise ModelInputError(f"{name} must be a tuple of at most 10 amplitudes (um), got {values!r}")
+    if not isinstance(values, tuple) or len(values) > MAX_ORDERS:
+        raise ModelInputError(f"{name} must be a tuple of at most {MAX_ORDERS} amplitudes (um), got {values!r}")
     for i, v in enumerate(values):
         require_in_range(f"{name}[{i}]", v, 0.0, high_um)
 
@@ -56,18 +67,25 @@ class PeriodicForcing:
 
     ring_runout_um: tuple[float, ...] = param(
         (10.0, 3.0, 1.0), _A, "disc ring radial runout and out-of-roundness per cutter-rotation order, a guess "
-        "for a turned and hardened ring (runout tolerances of 0.01-0.03 mm); phases 0")
+        "for a turned and hardened ring (runout tolerances of 0.01-0.03 mm); phases drawn from geometry_seed",
+        plausible=(0.3, 3.0), scale=True, why="a factor on every order: 3-30 um at 1X spans a ground to a "
+        "rough-turned ring's runout")
     rock_path_um: tuple[float, ...] = param(
         (20.0, 5.0), _A, "height variation of a sawn rock block's surface along the track per head-revolution "
-        "order, a guess (flatness 0.02-0.05 mm over 400 mm); phases 0")
+        "order, a guess (flatness 0.02-0.05 mm over 400 mm); phases drawn from geometry_seed",
+        plausible=(0.25, 4.0), scale=True, why="a factor on every order: 5-80 um at 1X spans a ground to a "
+        "roughly sawn block's flatness")
     cone_waviness_um: tuple[float, ...] = param(
         (0.10, 0.05, 0.033, 0.025, 0.02), _A, "cone raceway waviness at kZ-1 and kZ+1 lobes, k = 1..5: 0.1 um "
-        "at ~Z lobes falling as 1/lobes, a guess for a ground raceway (typical 0.02-0.2 um); phases 0 and pi/2")
+        "at ~Z lobes falling as 1/lobes, a guess for a ground raceway (typical 0.02-0.2 um); one phase per lobe "
+        "number drawn from geometry_seed", plausible=(0.2, 2.0), scale=True,
+        why="a factor on every order: the typical 0.02-0.2 um of a ground raceway")
     roller_scatter_um: float = param(
         0.5, _A, "standard deviation of the roller diameters of one set: ISO 3096 grade G2 allows a lot "
         "diameter variation of 2 um; a quarter of it, a guess")
-    geometry_seed: int = param(12345, Kind.CHOICE, "seed of the roller-diameter draw: one fixed bearing, not a chipping "
-                                          "realisation (an arbitrary choice)")
+    geometry_seed: int = param(12345, Kind.CHOICE, "seed of the roller-diameter draw and of the phases of the runout, "
+                               "rock-path and waviness orders: one fixed bearing, ring and rock block, not a chipping "
+                               "realisation (an arbitrary choice)")
     include_ring_runout: bool = param(True, Kind.CHOICE, "model switch")
     include_rock_path: bool = param(True, Kind.CHOICE, "model switch")
     include_waviness: bool = param(True, Kind.CHOICE, "model switch")
@@ -95,21 +113,43 @@ def blocked_stiffness_n_per_m(rock_n_per_m: float, pair_n_per_m: float) -> float
     return 1.0 / (1.0 / rock_n_per_m + 1.0 / pair_n_per_m)
 
 
-def _series(amplitudes_um: tuple[float, ...], angle_rad: np.ndarray) -> np.ndarray:
+@dataclass(frozen=True)
+class ForcingPhases:
+    """The phases (rad, in [0, 2 pi)) of one bearing's geometric errors, ``MAX_ORDERS`` each: ring
+    runout and rock path per order, waviness per k at kZ - 1 and at kZ + 1 lobes."""
+
+    ring_runout_rad: tuple[float, ...]
+    rock_path_rad: tuple[float, ...]
+    waviness_minus_rad: tuple[float, ...]
+    waviness_plus_rad: tuple[float, ...]
+
+
+@lru_cache(maxsize=64)
+def forcing_phases(geometry_seed: int) -> ForcingPhases:
+    """The phases of the bearing ``geometry_seed`` names: uniform in [0, 2 pi), from its own stream
+    (``PHASE_STREAM``), in a fixed order (runout, rock path, waviness kZ - 1, kZ + 1)."""
+    rng = np.random.default_rng([geometry_seed, PHASE_STREAM])
+    draw = rng.uniform(0.0, 2.0 * math.pi, size=(4, MAX_ORDERS))
+    ring, rock, minus, plus = (tuple(float(v) for v in row) for row in draw)
+    return ForcingPhases(ring, rock, minus, plus)
+
+
+def _series(amplitudes_um: tuple[float, ...], phases_rad: tuple[float, ...], angle_rad: np.ndarray) -> np.ndarray:
     out = np.zeros_like(angle_rad)
-    for n, a in enumerate(amplitudes_um, start=1):
+    for n, (a, phase) in enumerate(zip(amplitudes_um, phases_rad), start=1):
         if a:
-            out += a * 1e-6 * np.cos(n * angle_rad)
+            out += a * 1e-6 * np.cos(n * angle_rad + phase)
     return out
 
 
 def path_error_m(forcing: PeriodicForcing, cutter_angle_rad: np.ndarray, head_angle_rad: np.ndarray) -> np.ndarray:
     """Ring runout plus rock-path height (m) at the given cutter and head angles (the switches apply)."""
     out = np.zeros_like(np.asarray(cutter_angle_rad, dtype=float))
+    phases = forcing_phases(forcing.geometry_seed)
     if forcing.include_ring_runout:
-        out += _series(forcing.ring_runout_um, np.asarray(cutter_angle_rad, dtype=float))
+        out += _series(forcing.ring_runout_um, phases.ring_runout_rad, np.asarray(cutter_angle_rad, dtype=float))
     if forcing.include_rock_path:
-        out += _series(forcing.rock_path_um, np.asarray(head_angle_rad, dtype=float))
+        out += _series(forcing.rock_path_um, phases.rock_path_rad, np.asarray(head_angle_rad, dtype=float))
     return out
 
 
@@ -119,8 +159,11 @@ def waviness_table_m(forcing: PeriodicForcing, roller_count: int) -> np.ndarray:
     table = np.zeros(WAVINESS_TABLE_SIZE)
     if not forcing.include_waviness:
         return table
+    phases = forcing_phases(forcing.geometry_seed)
     for k, a in enumerate(forcing.cone_waviness_um, start=1):
-        table += a * 1e-6 * (np.cos((k * roller_count - 1) * angle) + np.sin((k * roller_count + 1) * angle))
+        minus, plus = phases.waviness_minus_rad[k - 1], phases.waviness_plus_rad[k - 1]
+        table += a * 1e-6 * (np.cos((k * roller_count - 1) * angle + minus)
+                             + np.cos((k * roller_count + 1) * angle + plus))
     return table
 
 

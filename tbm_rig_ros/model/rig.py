@@ -154,7 +154,8 @@ def steady_temperatures_c(op: OperatingPoint, params: RigParameters,
     loads -> heat -> steady temperatures) until the temperatures move less than
     STEADY_TOLERANCE_K (the loads are cached on a 1 nm clearance grid, so it settles exactly).
     """
-    network = ThermalNetwork(params.geometry, params.material, params.thermal) if network is None else network
+    if network is None:
+        network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
     temps = np.full(len(Node), float(op.ambient_temperature_c))
     for _ in range(STEADY_MAX_ITERATIONS):
         loads = _quasi_static(op, params, temps, 0.0).roller_contact_loads_n
@@ -256,7 +257,7 @@ class RigModel:
         self.dynamics = dynamics and vibration
         self.vibration_model = RigVibration(params, self.dynamics) if vibration else None
         """The model's vibration and its state (None without vibration)."""
-        self._network = ThermalNetwork(params.geometry, params.material, params.thermal)
+        self._network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
         self._temperatures_c = np.full(len(Node), float(initial_temperature_c))
         rate = Fraction(params.sample_rate_hz)
         self._rate_num, self._rate_den = rate.numerator, rate.denominator * _NS_PER_S
@@ -353,7 +354,7 @@ def predict_steady(op: OperatingPoint, params: RigParameters = RigParameters(),
     stream of a RigModel with the same parameters), at the steady bearing state.
     """
     require_in_range("vibration_duration_s", vibration_duration_s, 0.0, 600.0)
-    network = ThermalNetwork(params.geometry, params.material, params.thermal)
+    network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
     steady, heat_total_w, heat_w = steady_temperatures_c(op, params, network)
     ambient = op.ambient_temperature_c
     cold = np.full(len(Node), ambient)

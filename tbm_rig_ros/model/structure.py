@@ -14,6 +14,13 @@ along the rolling direction, the rolling force). The sensors read
 sensors (unitless, the shape normalised to the modal mass): they carry the X/Y coupling. Roles:
 ``rig`` (cutterhead, frame, thrust cylinder: 10-30 Hz) or ``local`` (cutter seat, disc).
 
+A mode with ``stiffness_from: rock_contact`` has the rock contact as its spring: at each operating
+point its frequency is sqrt(k_rock(F) / m) / 2 pi, k_rock(F) the CSM slope dFn/dp at the load F
+(``csm.rock_tangent``; the structure's consumers pass it: ``RigStructure.at_rock_stiffness``,
+``vibration.StructureFilter.retune``). It falls with the load (p ~ Fn^3): the packaged cutterhead
+mode is at 37 / 15 / 9 Hz at 2 / 5 / 8 kN under the 6.5-inch disc. Its ``natural_frequency_hz`` is
+the frequency where no rock stiffness is given (out of contact; modal matching without a load).
+
 ``bearing_path_factor`` scales the blocked force with which the bearing's geometric errors
 (raceway waviness, roller scatter, varying compliance) load the structure: factor x k_c x error,
 k_c the rock contact in series with the pair (``model.periodic``, ``dynamics.drive``). The
@@ -30,6 +37,7 @@ The file (``model/data/rig_structure.yaml`` is the default)::
         kind: assumed                          # provenance of this mode's numbers (provenance.Kind)
         source: why these numbers
         natural_frequency_hz: 18.0             # a number, or {value, kind, source} for its own provenance
+        stiffness_from: rock_contact           # optional: the rock contact is the mode's spring
         damping_ratio: 0.05
         modal_mass_kg: 400.0
         load_x: 1.0
@@ -43,6 +51,7 @@ value and what is allowed.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -54,7 +63,8 @@ import yaml
 from .errors import ModelInputError, require_in_range
 from .provenance import Kind, Provenance, label, param, param_required, provenance_of
 
-__all__ = ["DEFAULT_STRUCTURE_FILE", "MODE_FIELDS", "RigMode", "RigStructure", "ROLES", "StructureFileError",
+__all__ = ["DEFAULT_STRUCTURE_FILE", "MODE_FIELDS", "OPTIONAL_MODE_FIELDS", "ROCK_CONTACT", "RigMode", "RigStructure",
+           "ROLES", "STIFFNESS_SOURCES", "StructureFileError",
            "default_structure", "dump_structure", "load_structure_file", "parse_structure",
            "write_structure_file"]
 
@@ -70,6 +80,10 @@ NUMBER_FIELDS = {  # field -> (low, high)
     "disc_y": (-10.0, 10.0),
 }
 MODE_FIELDS = ("name", "role", "kind", "source", *NUMBER_FIELDS)
+OPTIONAL_MODE_FIELDS = ("stiffness_from",)
+ROCK_CONTACT = "rock_contact"
+STIFFNESS_SOURCES = ("", ROCK_CONTACT)
+"""Where a mode's stiffness comes from: '' its own natural frequency, or the rock contact's slope."""
 TOP_LEVEL_KEYS = ("provenance", "bearing_path_factor", "modes")
 FACTOR_RANGE = (1e-3, 1e5)
 
@@ -92,18 +106,39 @@ class RigMode:
     seat_x: float
     disc_y: float
     provenance: Mapping[str, Provenance] = field(default_factory=dict, compare=False, hash=False)
+    stiffness_from: str = ""
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
             raise ModelInputError(f"mode name must be a non-empty text, got {self.name!r}")
         if self.role not in ROLES:
             raise ModelInputError(f"mode {self.name!r}: role must be one of {list(ROLES)}, got {self.role!r}")
+        if self.stiffness_from not in STIFFNESS_SOURCES:
+            raise ModelInputError(f"mode {self.name!r}: stiffness_from must be one of {list(STIFFNESS_SOURCES)}, "
+                                  f"got {self.stiffness_from!r}")
         for name, (low, high) in NUMBER_FIELDS.items():
             require_in_range(f"mode {self.name!r}: {name}", getattr(self, name), low, high)
 
     @property
     def omega_rad_per_s(self) -> float:
         return 2.0 * math.pi * self.natural_frequency_hz
+
+    @property
+    def follows_rock_contact(self) -> bool:
+        return self.stiffness_from == ROCK_CONTACT
+
+    def at_rock_stiffness(self, rock_n_per_m: float) -> RigMode:
+        """This mode on a rock contact of slope ``rock_n_per_m`` (N/m): sqrt(k / m) / 2 pi if it follows
+        the rock contact and the rock carries the cutter (k > 0), held within the allowed frequencies;
+        otherwise itself."""
+        if not self.follows_rock_contact or not rock_n_per_m > 0.0:
+            return self
+        low, high = NUMBER_FIELDS["natural_frequency_hz"]
+        hz = min(max(math.sqrt(rock_n_per_m / self.modal_mass_kg) / (2.0 * math.pi), low), high)
+        prov = Provenance(Kind.ASSUMED, f"sqrt(k_rock / m) / 2 pi: the rock contact's CSM slope {rock_n_per_m:.4g} N/m "
+                          f"on the modal mass {self.modal_mass_kg:g} kg (stiffness_from: rock_contact)")
+        return dataclasses.replace(self, natural_frequency_hz=hz,
+                                   provenance={**self.provenance, "natural_frequency_hz": prov})
 
 
 @dataclass(frozen=True)
@@ -123,6 +158,17 @@ class RigStructure:
         if len(set(names)) != len(names):
             raise ModelInputError(f"mode names must be unique, got {names}")
         require_in_range("bearing_path_factor", self.bearing_path_factor, *FACTOR_RANGE)
+
+    @property
+    def follows_rock_contact(self) -> bool:
+        """Whether any mode has the rock contact as its spring (its frequency follows the load)."""
+        return any(m.follows_rock_contact for m in self.modes)
+
+    def at_rock_stiffness(self, rock_n_per_m: float) -> RigStructure:
+        """The structure at one operating point: the rock-contact modes at sqrt(k_rock / m) / 2 pi."""
+        if not self.follows_rock_contact:
+            return self
+        return dataclasses.replace(self, modes=tuple(m.at_rock_stiffness(rock_n_per_m) for m in self.modes))
 
     def mode(self, name: str) -> RigMode:
         for m in self.modes:
@@ -170,10 +216,11 @@ def _number(where: str, name: str, raw: Any, default: Provenance) -> tuple[float
 def _mode(where: str, raw: Any) -> RigMode:
     if not isinstance(raw, Mapping):
         raise _fail(where, f"a mode must be a mapping of {list(MODE_FIELDS)}, got {raw!r}")
-    unknown = sorted(set(raw) - set(MODE_FIELDS))
+    unknown = sorted(set(raw) - set(MODE_FIELDS) - set(OPTIONAL_MODE_FIELDS))
     missing = [f for f in MODE_FIELDS if f not in raw]
     if unknown or missing:
-        raise _fail(where, f"unknown fields {unknown}, missing fields {missing}; allowed {list(MODE_FIELDS)}")
+        raise _fail(where, f"unknown fields {unknown}, missing fields {missing}; allowed {list(MODE_FIELDS)}, "
+                    f"optional {list(OPTIONAL_MODE_FIELDS)}")
     where = f"{where} ({raw['name']!r})"
     source = str(raw["source"]).strip()
     if not source:
@@ -181,10 +228,14 @@ def _mode(where: str, raw: Any) -> RigMode:
     default = Provenance(_kind(where, raw["kind"]), source)
     if raw["role"] not in ROLES:
         raise _fail(where, f"role {raw['role']!r} refused: allowed {list(ROLES)}")
+    stiffness_from = raw.get("stiffness_from", "")
+    if stiffness_from not in STIFFNESS_SOURCES:
+        raise _fail(where, f"stiffness_from {stiffness_from!r} refused: allowed {list(STIFFNESS_SOURCES)}")
     values, provenance = {}, {}
     for name in NUMBER_FIELDS:
         values[name], provenance[name] = _number(where, name, raw[name], default)
-    return RigMode(str(raw["name"]), str(raw["role"]), provenance=provenance, **values)
+    return RigMode(str(raw["name"]), str(raw["role"]), provenance=provenance, stiffness_from=stiffness_from,
+                   **values)
 
 
 def parse_structure(data: Any, where: str = "structure") -> RigStructure:
@@ -229,6 +280,8 @@ def dump_structure(structure: RigStructure, provenance: str | None = None) -> di
             value = float(getattr(m, name))
             entry[name] = value if prov == first else {"value": value, "kind": prov.kind.value,
                                                        "source": prov.source}
+        if m.stiffness_from:
+            entry["stiffness_from"] = m.stiffness_from
         modes.append(entry)
     return {"provenance": structure.provenance if provenance is None else provenance,
             "bearing_path_factor": float(structure.bearing_path_factor), "modes": modes}

@@ -28,10 +28,12 @@ from scipy.linalg import expm, inv
 from scipy.optimize import brentq
 
 from .catalogue import BearingGeometry, Material
+from .csm import RIG_CUTTER_RADIUS_M
 from .errors import ModelInputError, require_in_range, require_positive
 from .provenance import Kind, param
 
-__all__ = ["LinearNetwork", "Node", "ThermalNetwork", "ThermalParameters", "bearing_part_masses_kg"]
+__all__ = ["LinearNetwork", "Node", "ThermalNetwork", "ThermalParameters", "bearing_part_masses_kg",
+           "disc_ring_mass_kg"]
 
 BEARINGS_PER_CUTTER = 2
 _CACHE_LIMIT = 64
@@ -64,8 +66,11 @@ class ThermalParameters:
 
     * ``cage_and_grease_mass_kg`` 0.04: the cage node, two pressed-steel cages (~10 g each) plus the
       grease fill, steel-equivalent.
-    * ``hub_mass_kg`` 3.0: hub (OD ~100 mm, 40 mm wide, bored for the 55 mm cups, ~1.7 kg) plus a
-      small disc ring (OD ~160 mm, 12 mm wide, ~1.2 kg).
+    * ``hub_bare_mass_kg`` 1.7: the hub alone (OD ~100 mm, 40 mm wide, bored for the 55 mm cups).
+      The hub node also carries the disc ring (``disc_ring_mass_kg``): a steel annulus from the hub's
+      OD (``disc_ring_bore_radius_m``, 50 mm) to the cutter radius (``RigParameters.cutter_radius_m``,
+      one place for the disc's size), ``disc_ring_width_m`` (12 mm) wide: 1.28 kg for the 6.5-inch
+      disc, 2.98 kg with the hub.
     * ``shaft_mass_kg`` 0.6: 30 mm shaft, ~110 mm long.
     * ``body_mass_kg`` 1.0: the part of the stationary seat that warms with the cutter (lumped).
     * ``roller_cone`` / ``roller_cup`` 3 W/K: 40 lubricated line contacts plus the grease around them.
@@ -90,7 +95,12 @@ class ThermalParameters:
     """
 
     cage_and_grease_mass_kg: float = param(0.04, Kind.ASSUMED, "two pressed-steel cages plus grease")
-    hub_mass_kg: float = param(3.0, Kind.ASSUMED, "hub ~1.7 kg plus disc ring ~1.2 kg, from estimated sizes")
+    hub_bare_mass_kg: float = param(1.7, Kind.ASSUMED, "hub alone, OD ~100 mm, 40 mm wide, bored for the 55 mm cups",
+                                    plausible=(1.2, 2.5), why="hub OD 90-115 mm and 35-50 mm wide around the cups")
+    disc_ring_bore_radius_m: float = param(0.05, Kind.ASSUMED, "the disc ring sits on the hub's OD (~100 mm)",
+                                           plausible=(0.045, 0.06), why="the hub's OD, 90-120 mm")
+    disc_ring_width_m: float = param(0.012, Kind.ASSUMED, "disc ring width of a small disc, estimated",
+                                     plausible=(0.008, 0.02), why="8-20 mm rings of 6.5-10 inch discs")
     shaft_mass_kg: float = param(0.6, Kind.ASSUMED, "30 mm shaft, ~110 mm long")
     body_mass_kg: float = param(1.0, Kind.ASSUMED, "warming part of the seat, lumped")
     roller_cone_w_per_k: float = _link(3.0, "40 lubricated line contacts plus grease")
@@ -111,8 +121,10 @@ class ThermalParameters:
         if not isinstance(self.probe_node, Node):
             raise ModelInputError(f"probe_node must be one of {[n.name for n in Node]}, got {self.probe_node!r}")
         require_in_range("cage_and_grease_mass_kg", self.cage_and_grease_mass_kg, 1e-4, 10.0)
-        for name in ("hub_mass_kg", "shaft_mass_kg", "body_mass_kg"):
+        for name in ("hub_bare_mass_kg", "shaft_mass_kg", "body_mass_kg"):
             require_positive(name, getattr(self, name))
+        require_in_range("disc_ring_bore_radius_m", self.disc_ring_bore_radius_m, 0.01, 0.3)
+        require_in_range("disc_ring_width_m", self.disc_ring_width_m, 1e-3, 0.1)
         for name in (*_LINKS, *_AMBIENT_LINKS):
             require_in_range(name, getattr(self, name), 0.0, 1e4)
         if self.hub_ambient_w_per_k + self.body_ambient_w_per_k <= 0.0:
@@ -250,14 +262,26 @@ class LinearNetwork:
         return brentq(lambda t: progress(np.array([t]))[0] - fraction, grid[k - 1], grid[k], xtol=1e-6)
 
 
-class ThermalNetwork(LinearNetwork):
-    """The cutter's network (nodes ``Node``): capacities from masses, links from ``ThermalParameters``."""
+def disc_ring_mass_kg(params: ThermalParameters, material: Material, cutter_radius_m: float) -> float:
+    """The disc ring: an annulus from ``disc_ring_bore_radius_m`` to the cutter radius, ``disc_ring_width_m`` wide."""
+    inner = params.disc_ring_bore_radius_m
+    if not cutter_radius_m > inner:
+        raise ModelInputError(f"cutter_radius_m must be above ThermalParameters.disc_ring_bore_radius_m "
+                              f"({inner:g} m), got {cutter_radius_m!r}")
+    return material.density_kg_per_m3 * math.pi * (cutter_radius_m ** 2 - inner ** 2) * params.disc_ring_width_m
 
-    def __init__(self, geometry: BearingGeometry, material: Material, params: ThermalParameters) -> None:
+
+class ThermalNetwork(LinearNetwork):
+    """The cutter's network (nodes ``Node``): capacities from masses, links from ``ThermalParameters``;
+    the hub node carries the disc ring of ``cutter_radius_m`` (pass ``RigParameters.cutter_radius_m``)."""
+
+    def __init__(self, geometry: BearingGeometry, material: Material, params: ThermalParameters,
+                 cutter_radius_m: float = RIG_CUTTER_RADIUS_M) -> None:
         rollers, cone, cup = bearing_part_masses_kg(geometry, material)
         masses = np.zeros(len(Node))
         masses[[Node.ROLLERS, Node.CONE, Node.CUP, Node.CAGE]] = rollers, cone, cup, params.cage_and_grease_mass_kg
-        masses[[Node.HUB, Node.SHAFT, Node.BODY]] = params.hub_mass_kg, params.shaft_mass_kg, params.body_mass_kg
+        hub = params.hub_bare_mass_kg + disc_ring_mass_kg(params, material, cutter_radius_m)
+        masses[[Node.HUB, Node.SHAFT, Node.BODY]] = hub, params.shaft_mass_kg, params.body_mass_kg
         ambient = np.zeros(len(Node))
         for name, node in _AMBIENT_LINKS.items():
             ambient[node] += getattr(params, name)

@@ -174,7 +174,7 @@ def _operating_points(params: RigParameters, loads_n: Sequence[float], speed_rpm
 
 
 def _network(params: RigParameters) -> ThermalNetwork:
-    return ThermalNetwork(params.geometry, params.material, params.thermal)
+    return ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
 
 
 def _steady(params: RigParameters, ops: list[OperatingPoint]) -> tuple[np.ndarray, np.ndarray]:

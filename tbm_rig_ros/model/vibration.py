@@ -8,12 +8,18 @@ against the direct feedthrough of the acceleration output, a 0.3-0.8 % amplitude
 x'' = (F - c x' - k x) / m, which has direct feedthrough. The discrete transfer
 function runs in ``scipy.signal.lfilter`` with its filter state carried between calls, so a signal
 produced in blocks equals the one produced in one call to machine precision.
+
+A mode whose stiffness changes between blocks (the rig's cutterhead mode on the rock contact,
+``structure``: its frequency follows the load) is retuned at the block boundary
+(``ModeFilter.retune``): the filter state is mapped to the mode's physical displacement and
+velocity, which carry over unchanged, and back into the new filter's state.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.linalg import expm
@@ -21,7 +27,7 @@ from scipy.signal import lfilter, ss2tf
 
 from .errors import require_in_range, require_positive
 from .provenance import Kind, param_required
-from .structure import RigStructure
+from .structure import RigMode, RigStructure
 
 __all__ = ["ModeFilter", "StructuralMode", "StructureFilter", "acceleration_response", "discretise_foh",
            "oscillator_state_space"]
@@ -65,14 +71,19 @@ def discretise_foh(a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray,
     (one matrix exponential), the discrete system in the state xi = x - Gamma2 u is
     (Phi, Gamma1 + (Phi - I) Gamma2, C, D + C Gamma2).
     """
+    phi, gamma1, gamma2 = _foh_terms(a, b, dt_s)
+    return phi, gamma1 + (phi - np.eye(a.shape[0])) @ gamma2, c, d + c @ gamma2
+
+
+def _foh_terms(a: np.ndarray, b: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Phi, Gamma1, Gamma2) of ``discretise_foh``, from one matrix exponential."""
     n, m = a.shape[0], b.shape[1]
     block = np.zeros((n + 2 * m, n + 2 * m))
     block[:n, :n] = a * dt_s
     block[:n, n:n + m] = b * dt_s
     block[n:n + m, n + m:] = np.eye(m)
     exp = expm(block)
-    phi, gamma1, gamma2 = exp[:n, :n], exp[:n, n:n + m], exp[:n, n + m:]
-    return phi, gamma1 + (phi - np.eye(n)) @ gamma2, c, d + c @ gamma2
+    return exp[:n, :n], exp[:n, n:n + m], exp[:n, n + m:]
 
 
 def acceleration_response(mode: StructuralMode, frequency_hz: float | np.ndarray) -> np.ndarray:
@@ -82,15 +93,49 @@ def acceleration_response(mode: StructuralMode, frequency_hz: float | np.ndarray
     return -w * w / (mode.modal_mass_kg * (wn * wn - w * w + 2j * z * wn * w))
 
 
+@lru_cache(maxsize=512)
+def _discrete(mode: StructuralMode, sample_rate_hz: float) -> tuple[np.ndarray, ...]:
+    """(numerator, denominator, Gamma2, M) of the mode's FOH filter: lfilter's state z = M xi, xi =
+    x - Gamma2 u the discretisation's state (x = [x, x'], u the next input). Read-only arrays."""
+    a, b, c, d = oscillator_state_space(mode)
+    phi, gamma1, gamma2 = _foh_terms(a, b, 1.0 / sample_rate_hz)
+    gamma = gamma1 + (phi - np.eye(2)) @ gamma2
+    c_d, d_d = c, d + c @ gamma2
+    num, den = ss2tf(phi, gamma, c_d, d_d)
+    # lfilter's direct form II transposed: y[n] = b0 u[n] + z0, z0 = C xi and z1 = C (Phi + a1 I) xi
+    # (the u[n] terms cancel: b1 = C Gamma + a1 D)
+    m = np.vstack([c_d, c_d @ (phi + den[1] * np.eye(2))])
+    out = (np.asarray(num[0], dtype=float), np.asarray(den, dtype=float), gamma2, m)
+    for arr in out:
+        arr.setflags(write=False)
+    return out
+
+
 class ModeFilter:
     """Force (N) -> acceleration (m/s^2) of one mode at a fixed sample rate, with carried state."""
 
     def __init__(self, mode: StructuralMode, sample_rate_hz: float) -> None:
-        num, den = ss2tf(*discretise_foh(*oscillator_state_space(mode), 1.0 / sample_rate_hz))
-        self.mode = mode
-        self.numerator = np.asarray(num[0], dtype=float)
-        self.denominator = np.asarray(den, dtype=float)
+        self.sample_rate_hz = float(sample_rate_hz)
+        self._set(mode)
         self._state = np.zeros(2)
+
+    def _set(self, mode: StructuralMode) -> None:
+        self.mode = mode
+        self.numerator, self.denominator, self._gamma2, self._to_state = _discrete(mode, self.sample_rate_hz)
+
+    def displacement_velocity(self, next_force_n: float) -> np.ndarray:
+        """The mode's [x (m), x' (m/s)] at the next sample, whose force is ``next_force_n``."""
+        xi = np.linalg.solve(self._to_state, self._state)
+        return xi + self._gamma2[:, 0] * next_force_n
+
+    def retune(self, mode: StructuralMode, next_force_n: float) -> None:
+        """Continue as ``mode`` from the next sample (force ``next_force_n``), the displacement and velocity
+        carried over: the block boundary where the mode's stiffness changes."""
+        if mode == self.mode:
+            return
+        x = self.displacement_velocity(next_force_n)
+        self._set(mode)
+        self._state = self._to_state @ (x - self._gamma2[:, 0] * next_force_n)
 
     def __call__(self, force_n: np.ndarray) -> np.ndarray:
         """Acceleration at the same samples as ``force_n``; the state carries to the next call."""
@@ -112,8 +157,35 @@ class StructureFilter:
 
     def __init__(self, structure: RigStructure, sample_rate_hz: float) -> None:
         self.structure = structure
-        self._modes = [(m, ModeFilter(StructuralMode(m.natural_frequency_hz, m.damping_ratio, m.modal_mass_kg),
-                                      sample_rate_hz)) for m in structure.modes]
+        self._modes = [(m, ModeFilter(_structural(m), sample_rate_hz)) for m in structure.modes]
+        self.rock_stiffness_n_per_m = 0.0
+
+    def retune(self, rock_n_per_m: float, next_force_x_n: float, next_force_y_n: float) -> None:
+        """From the next sample (forces ``next_force_*``), the rock-contact modes on a rock contact of slope
+        ``rock_n_per_m`` (0: not in contact, the file's frequency); displacement and velocity carry over."""
+        self.rock_stiffness_n_per_m = float(rock_n_per_m)
+        for mode, flt in self._modes:
+            if mode.follows_rock_contact:
+                force = mode.load_x * next_force_x_n + mode.load_y * next_force_y_n
+                flt.retune(_structural(mode.at_rock_stiffness(rock_n_per_m)), force)
+
+    def runs(self, force_x_n: np.ndarray, force_y_n: np.ndarray, counts: np.ndarray,
+             rock_n_per_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Seat X and disc Y of consecutive blocks (``counts[i]`` samples on rock slope ``rock_n_per_m[i]``),
+        concatenated: the filters run once over each run of blocks on the same slope."""
+        if not self.structure.follows_rock_contact:
+            return self(force_x_n, force_y_n)
+        ends = np.cumsum(counts)
+        change = np.flatnonzero(np.diff(rock_n_per_m) != 0.0) + 1
+        starts = np.concatenate([[0], change])
+        stops = np.concatenate([change, [len(counts)]])
+        seat, disc = np.zeros(force_x_n.size), np.zeros(force_x_n.size)
+        for first, last in zip(starts, stops):
+            a, b = int(ends[first] - counts[first]), int(ends[last - 1])
+            if b > a:
+                self.retune(float(rock_n_per_m[first]), float(force_x_n[a]), float(force_y_n[a]))
+                seat[a:b], disc[a:b] = self(force_x_n[a:b], force_y_n[a:b])
+        return seat, disc
 
     def __call__(self, force_x_n: np.ndarray, force_y_n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         seat = np.zeros(force_x_n.size)
@@ -127,3 +199,7 @@ class StructureFilter:
     def reset(self) -> None:
         for _, flt in self._modes:
             flt.reset()
+
+
+def _structural(mode: RigMode) -> StructuralMode:
+    return StructuralMode(mode.natural_frequency_hz, mode.damping_ratio, mode.modal_mass_kg)

@@ -139,7 +139,9 @@ class BearingSimNode(Node):
         if p["structure_file"]:
             structure = params.structure
             self.get_logger().info(f"model: structure file {p['structure_file']} ({len(structure.modes)} modes: "
-                                   + ", ".join(f"{m.name} {m.natural_frequency_hz:.4g} Hz" for m in structure.modes)
+                                   + ", ".join(f"{m.name} {m.natural_frequency_hz:.4g} Hz"
+                                             + (" (follows the rock contact)" if m.follows_rock_contact else "")
+                                             for m in structure.modes)
                                    + f"; bearing path factor {structure.bearing_path_factor:g}; {structure.provenance})")
         self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, p['vibration_model'])}")
         return params

@@ -21,6 +21,10 @@ WINDOW_NS = (7_550_000_000, 11_450_000_000)   # the 5000 N hold, minus 1 s settl
 OPERATING_POINT = (5000.0, 20.0, 30.0)        # N, rpm, µm
 
 # (quantity, unit, measured, model) in the analyser's row order
+# Issue 26 part 7 moved the model column (deliberately; the measured one is the bag's): a 6.5-inch disc (more CSM
+# rock heat at the hub: probe 20.05126 -> 20.05533 C at t = 11 s), the path's phases drawn from the geometry seed
+# and the cutterhead mode on the rock contact (14.6 Hz at 5 kN, was 18): x RMS 1.2298 -> 1.1332, peak 4.9424 ->
+# 3.6116, y RMS 0.36465 -> 0.34310, peak 1.70644 -> 1.42726 m/s².
 # Issue 25 re-recorded the sample bag with today's model (scripts/record_sample_bag.py): the measured column
 # moved (x RMS 0.5138 -> 1.2374, peak 2.9938 -> 5.0909, y RMS 0.6215 -> 0.3568, peak 2.4648 -> 1.6274 m/s²;
 # the probe still reads 20.0 °C; two recordings gave the same numbers) and the gap rows follow the new bag's
@@ -35,17 +39,18 @@ OPERATING_POINT = (5000.0, 20.0, 30.0)        # N, rpm, µm
 # loads and the clearance the temperatures, which moves the replay's stiffness and so the RMS / peak
 # (e.g. x RMS 0.48651 -> 0.48616; the contact-model changes of the same issue may share in that).
 ROWS = [
-    ("/rig/sensors/thermo_body/temperature at t=11 s", "°C", 20.0, 20.051258911714484),
-    ("/rig/sensors/dh5980_x/accel RMS", "m/s²", 1.2374408655951838, 1.229829775186311),
-    ("/rig/sensors/dh5980_x/accel peak", "m/s²", 5.090865135192871, 4.94240225131701),
-    ("/rig/sensors/dh5980_y/accel RMS", "m/s²", 0.356752008650014, 0.36465148208524284),
-    ("/rig/sensors/dh5980_y/accel peak", "m/s²", 1.6273964643478394, 1.7064448627252828),
+    ("/rig/sensors/thermo_body/temperature at t=11 s", "°C", 20.0, 20.055325689994973),
+    ("/rig/sensors/dh5980_x/accel RMS", "m/s²", 1.2374408655951838, 1.1331726609850155),
+    ("/rig/sensors/dh5980_x/accel peak", "m/s²", 5.090865135192871, 3.6115938446504443),
+    ("/rig/sensors/dh5980_y/accel RMS", "m/s²", 0.356752008650014, 0.34310160007888296),
+    ("/rig/sensors/dh5980_y/accel peak", "m/s²", 1.6273964643478394, 1.4272625545964566),
 ] + [(f"{topic} sequence gaps", "msgs", 0.0, 0.0) for topic in (
     "/rig/plc/state", "/rig/sensors/dh5980_x/accel", "/rig/sensors/thermo_body/temperature",
     "/rig/sensors/dh5980_y/accel", "/clock", "/rig/bearing/state", "/rig/bearing/vibration")]
 
 # issue 12: SKF friction, CSM rock heat at the hub, body = the probe's node (hub); was 33.828 / 24.222 C / 1246.8 s
-STEADY_ROLLER_C, STEADY_BODY_C, ROLLER_TIME_TO_95_S = 24.73091579467568, 24.46754272708421, 1480.9388277829914
+# issue 26 part 7: the 6.5-inch disc's rock heat; was 24.73091579467568 / 24.46754272708421 / 1480.9388277829914
+STEADY_ROLLER_C, STEADY_BODY_C, ROLLER_TIME_TO_95_S = 24.936266492881096, 24.732013233494914, 1478.0985354513152
 
 
 @pytest.fixture(scope="module")

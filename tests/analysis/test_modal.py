@@ -240,11 +240,11 @@ def _mode(frequency_hz, damping_ratio=0.03):
 
 
 def test_each_base_mode_is_replaced_at_most_once_by_the_nearest():
-    base = default_structure()          # 18, 24, 180, 320 Hz
+    base = default_structure()          # 14.6 (the rock-contact mode's file value, 5 kN), 24, 180, 320 Hz
     matching = modal.match_modes([_mode(17.9), _mode(18.2), _mode(60.0), _mode(330.0)], base)
     pairs = [(m.identified.frequency_hz, m.base.name) for m in matching.matches]
-    # 17.9 is nearer 18 Hz than 18.2 is (|ln(17.9/18)| = 0.0056 < |ln(18.2/18)| = 0.011): 18.2 takes the
-    # next free base mode within x1.5, 24 Hz (x1.32).
+    # 17.9 is nearer 14.6 Hz than 18.2 is (|ln(17.9/14.6)| = 0.204 < |ln(18.2/14.6)| = 0.220): 18.2 takes the
+    # next free base mode within x1.5, 24 Hz (x1.32). (Issue 26 part 7: the base was 18 Hz.)
     assert pairs == [(17.9, "cutterhead_frame_x"), (18.2, "frame_lateral_y"), (330.0, "cutter_disc_y")]
     assert [m.frequency_hz for m in matching.unmatched] == [60.0]       # 2.5x from 24 Hz, 3x from 180 Hz
 
@@ -264,6 +264,7 @@ def test_the_structure_takes_the_identified_frequency_and_damping_only(identifie
             continue
         assert (new.natural_frequency_hz, new.damping_ratio) == \
             (expected[old.name].frequency_hz, expected[old.name].damping_ratio)
+        assert not new.follows_rock_contact      # the record's frequency, at every load
         for name in ("natural_frequency_hz", "damping_ratio"):
             assert new.provenance[name].kind is Kind.CHOSEN_TO_MATCH
             assert new.provenance[name].source.startswith("identified by FDD/EFDD from rig.bag, 240 s")
@@ -295,5 +296,5 @@ def test_the_table_names_the_replaced_modes_and_their_previous_values(identified
     lines = text.splitlines()
     assert "240.0 s of seat_x, disc_y at 20000 Hz" in lines[0]
     assert lines[1].split() == ["f", "Hz", "zeta", "bell", "Hz", "replaces", "was", "f", "Hz", "was", "zeta"]
-    assert lines[2].split()[3:] == ["cutterhead_frame_x", "18", "0.0500"]
+    assert lines[2].split()[3:] == ["cutterhead_frame_x", "14.6", "0.0500"]   # was 18 (issue 26 part 7)
     assert sum("tone" in line for line in lines) == 3

@@ -40,7 +40,7 @@ def test_calibrate_modal_writes_the_identified_modes_into_a_structure_file(bag, 
     assert "modal identification (FDD/EFDD)" in printed and f"wrote {out}" in printed
     rows = {line.split()[3]: line.split() for line in printed.splitlines() if line.split()[3:4] and
             line.split()[3] in REPLACED}
-    assert rows["cutterhead_frame_x"][4:] == ["18", "0.0500"]     # the base's previous values
+    assert rows["cutterhead_frame_x"][4:] == ["14.6", "0.0500"]   # the base's previous values (18 before issue 26 part 7)
     assert sum("tone" in line for line in printed.splitlines()) == 3
     structure = load_structure_file(out)
     base = default_structure()

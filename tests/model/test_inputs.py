@@ -47,7 +47,7 @@ def test_step_rejects_bad_duration(duration):
     (lambda: RigParameters(mounting_radius_m=2.0), "mounting_radius_m"),
     (lambda: RigParameters(seed=-1), "seed"),
     (lambda: HeatParameters(rock_heat_fraction=1.5), "rock_heat_fraction"),
-    (lambda: ThermalParameters(hub_mass_kg=0.0), "hub_mass_kg"),
+    (lambda: ThermalParameters(hub_bare_mass_kg=0.0), "hub_bare_mass_kg"),
     (lambda: ThermalParameters(hub_ambient_w_per_k=0.0, body_ambient_w_per_k=0.0), "body_ambient_w_per_k"),
     (lambda: ExcitationParameters(chip_drop_spread=2.0), "chip_drop_spread"),
     (lambda: StructuralMode(180.0, 1.2, 50.0), "damping_ratio"),

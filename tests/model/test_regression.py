@@ -16,30 +16,34 @@ REL = 1e-6
 # bearing), CSM rock heat (~F^2.5) at the hub, probe (body_temperature_c, body_time_to_95_percent_s)
 # on the hub. Before at 5000 N: heat 31.19 W, roller 33.83 C, body 24.22 C (seat), clearance -4.534 um;
 # after: see below (the vibration statistics did not move).
+# Re-pinned for issue 26 part 7 (deliberate): a 6.5-inch disc (82.55 mm, was 115 mm) raises the CSM
+# rolling work, the thermal hub node carries the ring of that disc (2.98 kg, was 3.0), the path's phases
+# come from the geometry seed and the cutterhead mode follows the rock slope. Before at 5000 N: heat
+# 16.59 W, roller 24.73 C, seat X RMS 1.142 m/s2; after: see below.
 PINNED = {
     2000.0: {
-        "thermal_fit_change_um": -0.02544838725, "fit_pressure_mpa": 32.74900347, "hoop_stress_mpa": 162.0745544,
-        "clearance_um": -13.81084028, "inner_contact_stiffness_n_per_m": 438663549.1,
-        "outer_contact_stiffness_n_per_m": 439584167.5, "radial_stiffness_n_per_m": 2055388474,
-        "loaded_rollers": 20, "heat_w": 7.323032248, "roller_temperature_c": 22.50842358,
-        "cone_temperature_c": 22.54947284, "cup_temperature_c": 21.78736938,
-        "shaft_temperature_c": 22.4757094, "body_temperature_c": 21.69313177,
+        "thermal_fit_change_um": -0.02566374374, "fit_pressure_mpa": 32.74875248, "hoop_stress_mpa": 162.0733122,
+        "clearance_um": -13.80568145, "inner_contact_stiffness_n_per_m": 438647191.7,
+        "outer_contact_stiffness_n_per_m": 439567775.7, "radial_stiffness_n_per_m": 2055305476,
+        "loaded_rollers": 20, "heat_w": 7.410437311, "roller_temperature_c": 22.52893924,
+        "cone_temperature_c": 22.56502939, "cup_temperature_c": 21.81308932,
+        "shaft_temperature_c": 22.49064172, "body_temperature_c": 21.71953833,
     },
     5000.0: {
-        "thermal_fit_change_um": -0.04940391428, "fit_pressure_mpa": 32.72108417, "hoop_stress_mpa": 161.936382,
-        "clearance_um": -13.30657708, "inner_contact_stiffness_n_per_m": 441760516.7,
-        "outer_contact_stiffness_n_per_m": 442687634.6, "radial_stiffness_n_per_m": 2044703545,
-        "loaded_rollers": 20, "heat_w": 16.59381514, "roller_temperature_c": 24.73091579,
-        "cone_temperature_c": 24.26511486, "cup_temperature_c": 24.4973987,
-        "shaft_temperature_c": 24.12191511, "body_temperature_c": 24.46754273,
+        "thermal_fit_change_um": -0.05155841419, "fit_pressure_mpa": 32.71857318, "hoop_stress_mpa": 161.9239551,
+        "clearance_um": -13.25484238, "inner_contact_stiffness_n_per_m": 441601575.6,
+        "outer_contact_stiffness_n_per_m": 442528360.0, "radial_stiffness_n_per_m": 2043791270,
+        "loaded_rollers": 20, "heat_w": 17.46904989, "roller_temperature_c": 24.93626649,
+        "cone_temperature_c": 24.42077421, "cup_temperature_c": 24.75497848,
+        "shaft_temperature_c": 24.27132953, "body_temperature_c": 24.73201323,
     },
     8000.0: {
-        "thermal_fit_change_um": -0.1065507722, "fit_pressure_mpa": 32.65448159, "hoop_stress_mpa": 161.6067664,
-        "clearance_um": -12.00711588, "inner_contact_stiffness_n_per_m": 442425473,
-        "outer_contact_stiffness_n_per_m": 443353986.4, "radial_stiffness_n_per_m": 2015538595,
-        "loaded_rollers": 20, "heat_w": 39.33637413, "roller_temperature_c": 30.11539938,
-        "cone_temperature_c": 28.37839564, "cup_temperature_c": 31.171676,
-        "shaft_temperature_c": 28.06955283, "body_temperature_c": 31.31204706,
+        "thermal_fit_change_um": -0.1138579344, "fit_pressure_mpa": 32.64596536, "hoop_stress_mpa": 161.5646196,
+        "clearance_um": -11.83192232, "inner_contact_stiffness_n_per_m": 441904648.8,
+        "outer_contact_stiffness_n_per_m": 442832069.2, "radial_stiffness_n_per_m": 2011957792,
+        "loaded_rollers": 20, "heat_w": 42.30305591, "roller_temperature_c": 30.8116276,
+        "cone_temperature_c": 28.90626969, "cup_temperature_c": 32.04469418,
+        "shaft_temperature_c": 28.57624669, "body_temperature_c": 32.20838984,
     },
 }
 
@@ -47,15 +51,15 @@ PINNED = {
 # (an 18 Hz cutterhead/frame mode the chipping drives), Y driven by the rolling force, the path's runout
 # and rock-path blocked forces, and the varying compliance from the load distribution's ripple.
 PINNED_EXTRA = {
-    2000.0: {"hub_temperature_c": 21.69313177, "roller_time_to_95_percent_s": 1367.460807,
-             "body_time_to_95_percent_s": 1591.742236, "seat_x_rms_mps2": 0.4555613111,
-             "seat_x_peak_mps2": 2.014133072, "disc_y_rms_mps2": 0.1347166188, "disc_y_peak_mps2": 0.6324278739},
-    5000.0: {"hub_temperature_c": 24.46754273, "roller_time_to_95_percent_s": 1480.938828,
-             "body_time_to_95_percent_s": 1533.770134, "seat_x_rms_mps2": 1.142092052,
-             "seat_x_peak_mps2": 5.058342332, "disc_y_rms_mps2": 0.3513622908, "disc_y_peak_mps2": 1.642657947},
-    8000.0: {"hub_temperature_c": 31.31204706, "roller_time_to_95_percent_s": 1542.894165,
-             "body_time_to_95_percent_s": 1509.372885, "seat_x_rms_mps2": 1.834443434,
-             "seat_x_peak_mps2": 8.142757573, "disc_y_rms_mps2": 0.5965228382, "disc_y_peak_mps2": 2.76321195},
+    2000.0: {"hub_temperature_c": 21.71953833, "roller_time_to_95_percent_s": 1362.697636,
+             "body_time_to_95_percent_s": 1581.203265, "seat_x_rms_mps2": 0.237959161,
+             "seat_x_peak_mps2": 1.438299794, "disc_y_rms_mps2": 0.1032328129, "disc_y_peak_mps2": 0.5907576206},
+    5000.0: {"hub_temperature_c": 24.73201323, "roller_time_to_95_percent_s": 1478.098535,
+             "body_time_to_95_percent_s": 1522.250095, "seat_x_rms_mps2": 1.147618299,
+             "seat_x_peak_mps2": 4.895711298, "disc_y_rms_mps2": 0.3391840575, "disc_y_peak_mps2": 1.691369431},
+    8000.0: {"hub_temperature_c": 32.20838984, "roller_time_to_95_percent_s": 1537.770241,
+             "body_time_to_95_percent_s": 1498.779194, "seat_x_rms_mps2": 2.535470969,
+             "seat_x_peak_mps2": 9.336754017, "disc_y_rms_mps2": 0.677647202, "disc_y_peak_mps2": 3.52373442},
 }
 
 

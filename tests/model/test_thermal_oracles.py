@@ -153,7 +153,7 @@ def test_levers_scale_the_displacements():
 def test_time_curve_steps_agree_with_the_modal_solution():
     params = RigParameters()
     curves = temperature_rise_vs_time(params, 5000.0, duration_s=600.0, step_s=10.0)
-    network = ThermalNetwork(params.geometry, params.material, params.thermal)
+    network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
     heat = steady_temperatures_c(OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=30.0, ambient_temperature_c=AMBIENT_C), params)[2]   # held at its steady value
     exact = network.response_c(curves.t_s, heat, AMBIENT_C, np.full(len(Node), AMBIENT_C))
     for node in Node:

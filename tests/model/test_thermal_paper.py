@@ -28,7 +28,8 @@ from tbm_rig_ros.paper.published import PAPER_MAX_ERROR_PCT, PAPER_THERMAL
 ROLLER_TOLERANCE_C = 1.0            # issue acceptance: roller 39.16 / 55.03 C within 1 C
 FIT_CHANGE_TOLERANCE_UM = 0.3       # issue acceptance: fit change 4.45 / 8.61 um within 0.3 um
 INCREASE_TOLERANCE_UM = 0.05        # shaft / cone increases are fitted: they must stay hit
-FIT_EFFECT_K = {"physical": 0.643, "paper": 1.179}   # the fit's effect on max |cup - probe|, measured
+FIT_EFFECT_K = {"physical": 0.620, "paper": 0.960}   # the fit's effect on max |cup - probe|, measured
+#   (issue 26 part 7, the 6.5-inch disc's heat and the refitted paper profile: was 0.643 / 1.179)
 FIT_EFFECT_REL = 0.02               # the steady solves are deterministic: 2 % lets solver tolerances move,
 #                                     while 0.02 K more or less on one max |cup - probe| (3 % of 0.64 K) fails
 FACTOR_REL = 1e-9                   # stored constants == fit functions

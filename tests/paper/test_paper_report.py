@@ -248,14 +248,21 @@ def test_deterministic_model_rows_pin_the_disagreement_with_fig12_at_30rpm():
     assert lyap.model == pytest.approx(-250.9, abs=1.0)
     assert "at half the record" in lyap.note
 
-def test_the_model_dynamics_section(tmp_path):
-    """The model's own Fig. 12/13 analysis: both sensors, both order bases, seed statistics, the bearing
-    exponent with its value at half the record, and the two findings (interference, Y against X)."""
+@pytest.fixture(scope="module")
+def model_dynamics_report(tmp_path_factory):
     from tbm_rig_ros.paper.report import ModelDynamicsOptions
+    tmp_path = tmp_path_factory.mktemp("model_dynamics")
     samples = _sine_per_hold(VIB_STEPS, lambda s: AMPLITUDES[s.interference_um])
     bag = write_bag(tmp_path / "bag", BagSpec(plc=plc_states(VIB_STEPS), accel={X_TOPIC: ("seat_x", FS, samples)}))
     report = build_paper_report([bag], tmp_path / "out",
                                 model_dynamics=ModelDynamicsOptions(seeds=(0, 1), duration_s=5.0, workers=1))
+    return report, tmp_path
+
+
+def test_the_model_dynamics_section(model_dynamics_report):
+    """The model's own Fig. 12/13 analysis: both sensors, both order bases, seed statistics, the bearing
+    exponent with its value at half the record, and the two findings (interference, Y against X)."""
+    report, tmp_path = model_dynamics_report
     rows = [r for r in report.rows if r.section == "model dynamics"]
     quantities = {r.quantity for r in rows}
     for sensor in ("seat X", "disc Y"):
@@ -267,8 +274,20 @@ def test_the_model_dynamics_section(tmp_path):
     assert len(exponents) == 4 and all(r.model < -200.0 and "at 0.25 s" in r.note for r in exponents)
     assert any(f.startswith("model dynamics (physical profile): the interference fit") for f in report.findings)
     paper_tone = [r for r in rows if "paper profile" in r.model_variant and r.quantity.startswith("seat X 3X, X = roller")]
-    assert len(paper_tone) == 3 and all("a tone" in r.note for r in paper_tone)
+    assert len(paper_tone) == 3
     assert any("the disc (Y) differs from the seat (X)" in f for f in report.findings)
     html = (tmp_path / "out" / "report.html").read_text(encoding="utf-8")
     assert "Model dynamics at the paper&#x27;s cases" in html and 'alt="model_fig12_exponent_convergence"' in html
     assert 'alt="model_paper_fig13_spectrum"' in html and 'alt="model_physical_fig13_spectrum"' in html
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "Fig. 13b/17b: the paper's 3X (0.45-0.50 m/s²) is a tone; the paper profile, refitted on 0.484 at 30 um "
+    "(factor 607), puts 3X (11.3 Hz) at ~0.41-0.48 m/s² under a floor of ~0.29-0.70 m/s²: since issue 26 part 7 "
+    "the cutterhead mode sits on the rock contact at 14.6 Hz (5 kN, 6.5-inch disc; was 18 Hz), the chipping "
+    "lifts the floor around 3X-4X and 4X (15.1 Hz) takes the resonance (2.0 m/s²)"))
+def test_the_paper_profile_3x_is_a_tone(model_dynamics_report):
+    report, _ = model_dynamics_report
+    rows = [r for r in report.rows if r.section == "model dynamics" and "paper profile" in r.model_variant
+            and r.quantity.startswith("seat X 3X, X = roller")]
+    assert len(rows) == 3 and all("a tone" in r.note for r in rows)

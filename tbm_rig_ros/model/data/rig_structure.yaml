@@ -1,5 +1,6 @@
 # The rig's structure for the physical profile: ASSUMED modal data (no modal test of the rig exists;
-# the paper describes none). Operating modes with the cutter in contact with the rock at ~5 kN.
+# the paper describes none). Operating modes with the cutter in contact with the rock at ~5 kN; the
+# cutterhead mode's spring is the rock contact, so its frequency follows the load (stiffness_from).
 # `tbm-rig calibrate modal BAG --out structure.yaml` identifies frequencies and damping from a record;
 # `bearing_sim -p structure_file:=structure.yaml` runs the simulator on such a file.
 provenance: assumed modal data for the TBM cutter test rig (docs/physics.md §5, issue 13); not measured
@@ -10,9 +11,16 @@ modes:
     kind: assumed
     source: >-
       cutterhead and main shaft on the thrust cylinder's oil column, in contact with the rock along the
-      load: the rock's CSM tangent stiffness dFn/dp = Fn/(3p) = 8.3e6 N/m at 5 kN on ~600 kg gives 18 Hz;
-      damping of a bolted steel frame with a hydraulic cylinder (0.05); shapes unit along the load
-    natural_frequency_hz: 18.0
+      load: the rock contact is the spring (stiffness_from: rock_contact), so at each load the mode is at
+      sqrt(k_rock(F) / m) / 2 pi with k_rock(F) the CSM slope dFn/dp (csm.rock_tangent), 3.2e7 / 5.0e6 /
+      1.9e6 N/m at 2 / 5 / 8 kN under the 6.5-inch disc: 37 / 15 / 9 Hz on 600 kg. The 600 kg modal mass
+      is a guess of the cutterhead, main shaft and cylinder rod moving together (no modal test), first
+      set so that the slope at 5 kN under the former 230 mm disc (8.3e6 N/m) gave 18 Hz, inside the
+      10-30 Hz band of a rig frame; natural_frequency_hz (14.6 Hz, the value at 5 kN) holds only where
+      no rock stiffness is given (out of contact, modal matching without a load). Damping of a bolted
+      steel frame with a hydraulic cylinder (0.05); shapes unit along the load
+    natural_frequency_hz: 14.6
+    stiffness_from: rock_contact
     damping_ratio: 0.05
     modal_mass_kg: 600.0
     load_x: 1.0

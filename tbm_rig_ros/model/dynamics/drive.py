@@ -12,7 +12,8 @@ change does not explain: x_hub(t) - x_nominal(F_x(t)), with x_nominal the nomina
 (no waviness, no scatter) quasi-static displacement averaged over the roller on the load line and
 midway, tabulated on ``NOMINAL_POINTS`` loads. e_bearing holds the waviness, the roller scatter and
 the bearing's own varying compliance. f is the structure's ``bearing_path_factor`` (1 in the
-physical profile).
+physical profile). The structure's rock-contact modes sit on the rock's slope k_rock at the
+point's load (``DrivePoint.rock_stiffness_n_per_m``), retuned where it changes.
 """
 
 from __future__ import annotations
@@ -45,6 +46,8 @@ class DrivePoint:
     rolling_slope: float
     nominal_force_n: np.ndarray
     nominal_x_m: np.ndarray
+    rock_stiffness_n_per_m: float = 0.0
+    """k_rock: the rock contact's slope, the spring of the structure's rock-contact modes (0: no contact)."""
 
     def bearing_error_m(self, force_x_n: np.ndarray, hub_x_m: np.ndarray) -> np.ndarray:
         if self.nominal_force_n.size == 0:
@@ -68,7 +71,8 @@ def drive_point(config: DynamicsConfig, fs: float) -> DrivePoint:
     grid, x = (grid[solved], x[solved]) if solved.sum() >= 2 else (np.empty(0), np.empty(0))
     grid.setflags(write=False)
     x.setflags(write=False)
-    return DrivePoint(k_c, config.rig.structure.bearing_path_factor, tangent.rolling_slope, grid, x)
+    return DrivePoint(k_c, config.rig.structure.bearing_path_factor, tangent.rolling_slope, grid, x,
+                      tangent.normal_stiffness_n_per_m)
 
 
 def _nominal_x(config: DynamicsConfig, fs: float, grid: np.ndarray, roll: np.ndarray) -> np.ndarray:
@@ -104,4 +108,7 @@ class StructureDrive:
         fx, fy = force_x_n + blocked, force_y_n + point.rolling_slope * blocked
         if self._reference is None:
             self._reference = (float(fx[0]), float(fy[0]))
-        return self._filter(fx - self._reference[0], fy - self._reference[1])
+        dfx, dfy = fx - self._reference[0], fy - self._reference[1]
+        if dfx.size and point.rock_stiffness_n_per_m != self._filter.rock_stiffness_n_per_m:
+            self._filter.retune(point.rock_stiffness_n_per_m, float(dfx[0]), float(dfy[0]))
+        return self._filter(dfx, dfy)

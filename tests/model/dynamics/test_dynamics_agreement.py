@@ -57,10 +57,12 @@ def test_default_step_resolves_the_contact_mode(fixed_result):
     assert STEPS_PER_PERIOD >= 20   # RK4 at >= 20 steps per contact period (the step-halving test checks the error)
 
 
-SEAT_X_RMS_MPS2 = 1.006
-DISC_Y_RMS_MPS2 = 0.3642
+SEAT_X_RMS_MPS2 = 1.034
+DISC_Y_RMS_MPS2 = 0.3503
 """RMS of fast_result (5000 N, 20 rpm, 25 um, seed 3), unfiltered, measured; seeds 3/4/5/11 give seat X
-1.01/1.53/0.66/1.13 m/s², so the band below is this seed's value, not the operating point's."""
+1.03/1.28/0.61/0.95 m/s², so the band below is this seed's value, not the operating point's. (Issue 26
+part 7, the 6.5-inch disc, the path's drawn phases and the cutterhead mode on the rock slope: was
+1.006 / 0.3642, seeds 1.01/1.53/0.66/1.13.)"""
 
 
 def test_accelerations_are_physical(fast_result):

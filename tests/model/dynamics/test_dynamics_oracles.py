@@ -106,10 +106,11 @@ def test_csm_by_hand():
 
 
 @pytest.mark.parametrize(("load_n", "coefficient"), [(2000.0, 0.0071), (5000.0, 0.028), (8000.0, 0.057)])
-def test_csm_rolling_coefficient_of_the_default_rock(load_n, coefficient):
-    # the issue's ~0.0075 / 0.030 / 0.060 (review, phi / 2); with phi / (2 + psi) about 5 % lower
-    assert penetration_for_normal_force(RockParameters(), load_n).rolling_coefficient == pytest.approx(
-        coefficient, rel=0.02)
+def test_csm_rolling_coefficient_of_the_former_230_mm_disc(load_n, coefficient):
+    # the issue's ~0.0075 / 0.030 / 0.060 (review, phi / 2) for a 230 mm disc; with phi / (2 + psi) about
+    # 5 % lower (the default disc is 6.5 inch since issue 26 part 7: RC 0.011 / 0.043 / 0.087)
+    rock = RockParameters(cutter_radius_m=0.115)
+    assert penetration_for_normal_force(rock, load_n).rolling_coefficient == pytest.approx(coefficient, rel=0.02)
 
 
 @pytest.mark.parametrize("load_n", [2000.0, 5000.0, 8000.0])
@@ -117,4 +118,4 @@ def test_penetration_reproduces_the_normal_force(load_n):
     rock = RockParameters()
     solved = penetration_for_normal_force(rock, load_n)
     assert csm_forces(rock, solved.penetration_m).normal_force_n == pytest.approx(load_n, rel=1e-9)
-    assert 0.0 < solved.penetration_m < 1e-3
+    assert 0.0 < solved.penetration_m < 2e-3     # 1.36 mm at 8 kN under the 6.5-inch disc (was < 1e-3, 0.83 mm)
