@@ -15,19 +15,52 @@ and are kept. The heat scale sets (1) alone; the two conductances to ambient (hu
 slow time constants and, with the heat scale, (1). The internal links (press fits, roller contacts,
 25 and 3 W/K) are much stiffer and change mainly the fast modes and the differences between nodes
 the probe cannot see. On the two-load history of tests/analysis/test_calibrate.py (probe on the
-hub) the three fitted values come out within 0.2 % of the truth at 0.05-0.9 % (1 sigma), largest
-correlation 0.97; a fourth, internal link fitted with them is poorly and biasedly determined
+hub) the three fitted values come out within 0.2 % of the truth at 0.05-0.9 % (the Jacobian's
+1 sigma; the stated sigma below, 0.25-4.4 %), largest correlation 0.97; a fourth, internal link fitted with them is poorly and biasedly determined
 (cup-hub 22.4 +- 1.6 W/K for a true 25, hub-seat 0.24 +- 0.015 for a true 0.3) and, with the probe
 on the seat, shaft-seat made the fit degenerate (correlations 0.9999). So the set is the heat scale
 plus the two ambient conductances. A fit is reported as ill-conditioned when the scaled Jacobian's
 condition number exceeds `CONDITION_LIMIT`, a correlation exceeds `CORRELATION_LIMIT`, a relative
 uncertainty exceeds `RELATIVE_SIGMA_LIMIT` or a parameter ends on its bound.
 
-Uncertainties are 1 sigma from the Jacobian at the optimum: cov = s^2 (J^T J)^-1 with
-s^2 = sum r^2 / (n - p), in log space, so sigma_value = value sigma_log (delta method). The
-residuals of a probe history are not independent when the model misses something; the covariance
-is scaled by (1 + rho) / (1 - rho) with rho their lag-1 autocorrelation (AR(1) effective sample
-size), and rho is reported.
+Uncertainties (1 sigma) must cover what the fit gets wrong, not only the probe's noise. The
+residuals of a probe history are far from independent: the 0.1 K quantisation of a slowly moving
+reading, the probe model (the emulator's probe holds each step's end temperature over the step, so
+it leads the linear replay by half a step) and whatever else the model misses stay correlated over
+whole rises and cool-downs. The Jacobian's covariance s^2 (J^T J)^-1, even scaled for the lag-1
+autocorrelation, was 4-7 times too small on the emulator's own 15.5 h temperature bag (heat scale
+1.002 +- 0.00028 for a true 1). So sigma has three parts, in log space (sigma_value = value
+sigma_log, delta method):
+
+1. a block bootstrap over the segments (`reading_blocks`: each usable hold or cool-down with the
+   readings up to the next one is a block): `BOOTSTRAP_RESAMPLES` resamples of the blocks with
+   replacement, each refitted by one Gauss-Newton step from the optimum with the Jacobian there
+   (u_b = u* - (J^T W J)^-1 J^T W r, W the blocks' multiplicities; 2000 take 0.03 s of CPU on
+   the 15.5 h history, where one full refit from the optimum would take ~20 s, the whole fit 16 s;
+   on a 1.3 h history full refits of four resamples moved 1-4 % more than the one-step ones for the
+   heat scale, up to 18 % more for the seat's conductance),
+   the sd of the refitted values times sqrt(G / (G - 1)) for G blocks (the bootstrap's variance of
+   a mean over G blocks is (G - 1) / G of the unbiased one). It carries every error that differs
+   between segments. Below `MIN_BOOTSTRAP_BLOCKS` blocks it is not made (a warning says so);
+2. the Jacobian's, cov = s^2 (J^T J)^-1 with s^2 = sum r^2 / (n - p), scaled by (1 + rho) /
+   (1 - rho) with rho the residuals' lag-1 autocorrelation (AR(1) effective sample size; the
+   method before the bootstrap, reported as `FittedValue.jacobian_sigma`); per parameter the
+   larger of 1 and 2 is kept (with the bootstrap's correlations), so a history too short for the
+   bootstrap is not credited with a small one;
+3. the probe's timing, an error common to every segment that no resampling sees: the shift of the
+   optimum per second of probe lag (d u / d lag = -(J^T J)^-1 J^T dr/dlag, dr/dlag by a central
+   difference of the lag filter on the replayed probe node) times `probe_lag_sigma_s` (default
+   half the median reading interval: a reading stands for the probe at some instant within its
+   sample period), added in quadrature (a rank-one covariance term).
+
+On a synthetic 15.5 h history (the paper's temperature programme, the physical model stepped at
+the emulator's 1 s and read by its probe) the fit gives heat scale 1.0013 +- 0.0018 (Jacobian
+alone +- 0.00033), hub 2.505 +- 0.0096 W/K, seat 3.000 +- 0.035 W/K for 1, 2.5 and 3: 0.75, 0.56
+and 0.01 sigma off; the lag term is most of sigma for the heat scale and the hub (with a
+noise-free probe the fit is off by 0.16 %, 0.35 % and 0.9 % at a lag of 8 s, within 0.01 % at
+7.5 s, the emulator's effective lag).
+The coverage test (tests/analysis/test_calibrate_coverage.py) checks that the truth lies within
+2 sigma in at least 18 of 20 perturbed cases (the Jacobian's sigma alone: 4-8 of 20).
 
 Ambient: the replay starts every node at the first probe reading (the rig starts at ambient), and
 the ambient is that reading unless given (`ambient_c`). The probe's lag is an input (default: the
@@ -73,6 +106,13 @@ CONDITION_LIMIT = 1e3
 CORRELATION_LIMIT = 0.999
 RELATIVE_SIGMA_LIMIT = 0.1
 DEFAULT_PROBE_LAG_S = ThermoConfig().time_constant_s
+BOOTSTRAP_RESAMPLES = 2000
+"""Choice: each resample is one 3x3 solve (~2000 take ~10 ms); the sd of a sd from 2000 resamples
+is ~1.6 %."""
+BOOTSTRAP_SEED = 0   # choice: the resamples are the same for the same bags
+MIN_BOOTSTRAP_BLOCKS = 4
+"""Choice: below 4 blocks the bootstrap's sd is mostly noise (its own relative sd ~ 1 / sqrt(2 (G - 1)))."""
+LAG_STEP_S = 0.1   # choice: central difference step of dr/dlag (the filter is smooth in the lag)
 
 
 @dataclass(frozen=True)
@@ -102,7 +142,10 @@ class FittedValue:
     path: str
     base_value: float
     value: float
-    sigma: float          # 1 sigma, in the parameter's unit
+    sigma: float          # 1 sigma, in the parameter's unit (the module text: all three parts)
+    jacobian_sigma: float     # the Jacobian's alone (white residuals, lag-1 scaled)
+    bootstrap_sigma: float    # the block bootstrap's alone (nan: not made)
+    lag_sigma: float          # the probe-lag term alone
 
     @property
     def relative_sigma(self) -> float:
@@ -133,6 +176,7 @@ class ThermalCalibration:
     sigma_inflation: float
     probe_lag_s: float
     bags: tuple[BagData, ...]
+    uncertainty: SigmaMethod
     warnings: tuple[str, ...] = field(default=())
 
     @property
@@ -147,8 +191,8 @@ class ThermalCalibration:
 
     def fit_record(self) -> dict:
         return {
-            "method": "least squares on every probe reading (replay.replay, thermal only); covariance = "
-                      "s^2 (J^T J)^-1 at the optimum, scaled for the residuals' lag-1 autocorrelation",
+            "method": "least squares on every probe reading (replay.replay, thermal only)",
+            "sigma": self.uncertainty.record(self.fitted),
             "base_values": {f.path: f.base_value for f in self.fitted},
             "bags": [{"path": str(b.run.path), "probe_topic": b.probe_topic, "ambient_c": b.ambient_c,
                       "readings": int(b.readings_c.size),
@@ -163,6 +207,36 @@ class ThermalCalibration:
             "correlation": [[round(float(c), 4) for c in row] for row in self.correlation],
             "warnings": list(self.warnings),
         }
+
+
+@dataclass(frozen=True)
+class SigmaMethod:
+    """How the stated sigma was made (the module text): the bootstrap's blocks and resamples, the
+    probe-lag uncertainty."""
+
+    blocks: int
+    holds: int
+    cool_downs: int
+    resamples: int          # 0: no bootstrap (fewer than MIN_BOOTSTRAP_BLOCKS blocks)
+    failed_resamples: int   # resamples whose J^T W J was singular, left out
+    probe_lag_sigma_s: float
+
+    def text(self) -> str:
+        lag = f"probe lag ± {self.probe_lag_sigma_s:g} s in quadrature"
+        if not self.resamples:
+            return (f"σ: Jacobian (white residuals, lag-1 scaled; {self.blocks} block(s): too few for the "
+                    f"bootstrap) with {lag}")
+        return (f"σ: block bootstrap over {self.blocks} segments ({self.holds} holds, {self.cool_downs} "
+                f"cool-downs), {self.resamples} resamples (one Gauss-Newton refit each), at least the "
+                f"Jacobian's, with {lag}")
+
+    def record(self, fitted: Sequence[FittedValue]) -> dict:
+        return {"text": self.text(), "blocks": self.blocks, "resamples": self.resamples,
+                "failed_resamples": self.failed_resamples, "seed": BOOTSTRAP_SEED,
+                "probe_lag_sigma_s": self.probe_lag_sigma_s,
+                "parts": {f.path: {"jacobian": f.jacobian_sigma,
+                                   "bootstrap": None if math.isnan(f.bootstrap_sigma) else f.bootstrap_sigma,
+                                   "probe_lag": f.lag_sigma} for f in fitted}}
 
 
 def thinned_history(plc: Series, step_s: float = STEP_S) -> Series:
@@ -252,12 +326,47 @@ def probe_lag(times_s: np.ndarray, node_c: np.ndarray, lag_s: float) -> np.ndarr
     return out
 
 
-def predicted_probe_c(bag: BagData, params: RigParameters, probe_lag_s: float) -> np.ndarray:
-    """The model's probe reading at each of the bag's probe stamps (no noise, no quantisation)."""
+def predicted_node_c(bag: BagData, params: RigParameters) -> np.ndarray:
+    """The model's probe node at each of the bag's probe stamps (before the probe's lag)."""
     model = rp.replay(bag.run, params, int(bag.run.plc.stamps_ns[-1]), vibration=False,  # type: ignore[union-attr]
                       ambient_c=bag.ambient_c)
-    node = model.temperature_at(rp.PROBE, bag.stamps_ns)
-    return probe_lag((bag.stamps_ns - bag.stamps_ns[0]) / 1e9, node, probe_lag_s)
+    return model.temperature_at(rp.PROBE, bag.stamps_ns)
+
+
+def _lagged(bag: BagData, node_c: np.ndarray, probe_lag_s: float) -> np.ndarray:
+    return probe_lag((bag.stamps_ns - bag.stamps_ns[0]) / 1e9, node_c, probe_lag_s)
+
+
+def predicted_probe_c(bag: BagData, params: RigParameters, probe_lag_s: float) -> np.ndarray:
+    """The model's probe reading at each of the bag's probe stamps (no noise, no quantisation)."""
+    return _lagged(bag, predicted_node_c(bag, params), probe_lag_s)
+
+
+def reading_blocks(bags: Sequence[BagData]) -> np.ndarray:
+    """The bootstrap's block of every reading (the bags' readings in order): each usable segment
+    starts a block that runs to the next usable segment's start; readings before a bag's first
+    usable segment belong to it."""
+    out, offset = [], 0
+    for bag in bags:
+        starts = np.array([s.start_ns for s in bag.segments if s.usable], dtype=np.int64)
+        index = np.clip(np.searchsorted(starts, bag.stamps_ns, side="right") - 1, 0, None)
+        out.append(index + offset)
+        offset += starts.size
+    return np.concatenate(out)
+
+
+def bootstrap_shifts(jac: np.ndarray, r: np.ndarray, blocks: np.ndarray, resamples: int,
+                     seed: int = BOOTSTRAP_SEED) -> np.ndarray:
+    """The refitted shifts u_b - u* (resamples x p) of the blocks resampled with replacement, each by
+    one Gauss-Newton step from the optimum; singular resamples are left out."""
+    count = int(blocks.max()) + 1
+    a = np.stack([jac[blocks == k].T @ jac[blocks == k] for k in range(count)])
+    g = np.stack([jac[blocks == k].T @ r[blocks == k] for k in range(count)])
+    weights = np.random.default_rng(seed).multinomial(count, np.full(count, 1.0 / count), size=resamples)
+    aw = np.einsum("bk,kij->bij", weights.astype(float), a)
+    gw = weights @ g
+    ok = np.linalg.cond(aw) < 1e12
+    return -np.linalg.solve(aw[ok], gw[ok][..., None])[..., 0]
 
 
 def _base_values(base: RigParameters, paths: Sequence[str]) -> np.ndarray:
@@ -275,13 +384,16 @@ def _base_values(base: RigParameters, paths: Sequence[str]) -> np.ndarray:
 
 def calibrate_runs(runs: Sequence[RecordedRun], base: Profile | str = Profile.PHYSICAL,
                    probe_lag_s: float = DEFAULT_PROBE_LAG_S, ambient_c: float | None = None,
-                   probe_topic: str | None = None,
-                   fitted: Sequence[str] = FITTED_PARAMETERS) -> ThermalCalibration:
-    """Fit `fitted` (dotted paths) jointly on every bag's probe history."""
+                   probe_topic: str | None = None, fitted: Sequence[str] = FITTED_PARAMETERS,
+                   probe_lag_sigma_s: float | None = None) -> ThermalCalibration:
+    """Fit `fitted` (dotted paths) jointly on every bag's probe history. `probe_lag_sigma_s`: the
+    probe lag's 1-sigma uncertainty (default: half the median reading interval)."""
     if not runs:
         raise AnalysisError("no bag to calibrate on")
     if not (math.isfinite(probe_lag_s) and 0.0 <= probe_lag_s <= 3600.0):
         raise AnalysisError(f"probe_lag_s must be in [0, 3600] s, got {probe_lag_s!r}")
+    if probe_lag_sigma_s is not None and not (math.isfinite(probe_lag_sigma_s) and 0.0 <= probe_lag_sigma_s <= 3600.0):
+        raise AnalysisError(f"probe_lag_sigma_s must be in [0, 3600] s, got {probe_lag_sigma_s!r}")
     bags = tuple(prepare_bag(r, probe_topic, ambient_c) for r in runs)
     if not any(s.usable and s.kind == "hold" for b in bags for s in b.segments):
         raise AnalysisError("no usable hold in any bag: a cool-down alone cannot tell the heat scale; "
@@ -304,32 +416,106 @@ def calibrate_runs(runs: Sequence[RecordedRun], base: Profile | str = Profile.PH
                                x_scale=1.0)
     except ProfileFileError as exc:
         raise AnalysisError(f"the fit left the model's allowed range: {exc}") from None
-    return _summary(result, profile, fitted, base_values, bags, readings.size, probe_lag_s, bound)
+    lag_sigma_s = default_lag_sigma_s(bags) if probe_lag_sigma_s is None else float(probe_lag_sigma_s)
+    dr_dlag = _residual_lag_derivative(bags, parameters(result.x), probe_lag_s)
+    return _summary(result, profile, fitted, base_values, bags, probe_lag_s, bound, dr_dlag, lag_sigma_s)
 
 
-def _summary(result, profile: Profile, fitted: Sequence[str], base_values: np.ndarray, bags: tuple[BagData, ...],
-             n: int, probe_lag_s: float, bound: float) -> ThermalCalibration:
-    p = len(fitted)
-    r, jac = result.fun, result.jac
+def default_lag_sigma_s(bags: Sequence[BagData]) -> float:
+    """Half the median interval between probe readings (the module text, part 3)."""
+    steps = np.concatenate([np.diff(b.stamps_ns) for b in bags]) / 1e9
+    return 0.5 * float(np.median(steps)) if steps.size else 0.0
+
+
+def _residual_lag_derivative(bags: Sequence[BagData], params: RigParameters, probe_lag_s: float) -> np.ndarray:
+    """dr/dlag at the optimum: a central difference of the lag filter (one-sided at lag 0)."""
+    low = max(probe_lag_s - LAG_STEP_S, 0.0)
+    high = probe_lag_s + LAG_STEP_S
+    parts = []
+    for bag in bags:
+        node = predicted_node_c(bag, params)
+        parts.append((_lagged(bag, node, high) - _lagged(bag, node, low)) / (high - low))
+    return np.concatenate(parts)
+
+
+@dataclass(frozen=True)
+class _Covariance:
+    cov_u: np.ndarray           # total, log space
+    jacobian_u: np.ndarray      # sigmas, log space
+    bootstrap_u: np.ndarray     # nan: not made
+    lag_u: np.ndarray
+    method: SigmaMethod
+
+
+def _jacobian_covariance(r: np.ndarray, jac: np.ndarray, n: int, p: int) -> tuple[np.ndarray, float, float]:
+    """s^2 (J^T J)^-1 scaled for the lag-1 autocorrelation rho; (cov, rho, inflation). Raises
+    LinAlgError when J^T J is singular."""
     s2 = float(r @ r) / max(n - p, 1)
     rho = float(np.corrcoef(r[:-1], r[1:])[0, 1]) if n > 2 and np.std(r) > 0 else 0.0
     inflation = math.sqrt((1.0 + rho) / (1.0 - rho)) if 0.0 < rho < 1.0 else 1.0
+    return s2 * np.linalg.inv(jac.T @ jac) * inflation ** 2, rho, inflation
+
+
+def _covariance(r: np.ndarray, jac: np.ndarray, cov_jac: np.ndarray, bags: Sequence[BagData],
+                dr_dlag: np.ndarray, lag_sigma_s: float) -> _Covariance:
+    """The three parts of sigma (module text) and the total covariance, log space."""
+    blocks = reading_blocks(bags)
+    count = int(blocks.max()) + 1
+    kinds = [s.kind for b in bags for s in b.segments if s.usable]
+    sigma_jac = np.sqrt(np.clip(np.diag(cov_jac), 0.0, None))
+    stat = cov_jac
+    sigma_boot = np.full(sigma_jac.size, math.nan)
+    resamples = failed = 0
+    shifts = bootstrap_shifts(jac, r, blocks, BOOTSTRAP_RESAMPLES) if count >= MIN_BOOTSTRAP_BLOCKS else None
+    if shifts is not None and shifts.shape[0] >= 2:
+        resamples, failed = shifts.shape[0], BOOTSTRAP_RESAMPLES - shifts.shape[0]
+        boot = np.cov(shifts, rowvar=False) * count / (count - 1)
+        sigma_boot = np.sqrt(np.clip(np.diag(boot), 0.0, None))
+        sigma_stat = np.maximum(sigma_boot, sigma_jac)
+        safe = np.where(sigma_boot > 0, sigma_boot, 1.0)
+        corr = boot / np.outer(safe, safe)
+        np.fill_diagonal(corr, 1.0)
+        stat = corr * np.outer(sigma_stat, sigma_stat)
+    lag_u = -np.linalg.solve(jac.T @ jac, jac.T @ dr_dlag) * lag_sigma_s
+    method = SigmaMethod(count, kinds.count("hold"), kinds.count("cool-down"), resamples, failed, lag_sigma_s)
+    return _Covariance(stat + np.outer(lag_u, lag_u), sigma_jac, sigma_boot, np.abs(lag_u), method)
+
+
+def _summary(result, profile: Profile, fitted: Sequence[str], base_values: np.ndarray, bags: tuple[BagData, ...],
+             probe_lag_s: float, bound: float, dr_dlag: np.ndarray, lag_sigma_s: float) -> ThermalCalibration:
+    p = len(fitted)
+    r, jac = result.fun, result.jac
+    n = r.size
     warnings = []
-    jtj = jac.T @ jac
     norms = np.linalg.norm(jac, axis=0)
     scaled = jac / np.where(norms > 0, norms, 1.0)
     condition = float(np.linalg.cond(scaled)) if np.all(norms > 0) else math.inf
     try:
-        cov = s2 * np.linalg.inv(jtj) * inflation ** 2
-        sigma_u = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-        correlation = cov / np.outer(sigma_u, sigma_u)
+        cov_jac, rho, inflation = _jacobian_covariance(r, jac, n, p)
+        parts = _covariance(r, jac, cov_jac, bags, dr_dlag, lag_sigma_s)
+        sigma_u = np.sqrt(np.clip(np.diag(parts.cov_u), 0.0, None))
+        correlation = parts.cov_u / np.outer(sigma_u, sigma_u)
+        method, jac_u, boot_u, lag_u = parts.method, parts.jacobian_u, parts.bootstrap_u, parts.lag_u
     except np.linalg.LinAlgError:
-        sigma_u = np.full(p, math.inf)
+        rho, inflation = 0.0, 1.0
+        sigma_u = jac_u = boot_u = lag_u = np.full(p, math.inf)
         correlation = np.full((p, p), math.nan)
+        method = SigmaMethod(0, 0, 0, 0, 0, lag_sigma_s)
         warnings.append("J^T J is singular: the probe history does not determine these parameters")
     values = base_values * np.exp(result.x)
-    fitted_values = tuple(FittedValue(path, float(b), float(v), float(v * s))
-                          for path, b, v, s in zip(fitted, base_values, values, sigma_u))
+    fitted_values = tuple(FittedValue(path, float(b), float(v), float(v * s), float(v * sj), float(v * sb),
+                                      float(v * sl))
+                          for path, b, v, s, sj, sb, sl in zip(fitted, base_values, values, sigma_u, jac_u, boot_u,
+                                                               lag_u))
+    warnings += _warnings(fitted, fitted_values, result.x, correlation, condition, bound, rho, method)
+    return ThermalCalibration(profile, fitted_values, correlation, condition, math.sqrt(float(r @ r) / n), n,
+                              rho, inflation, probe_lag_s, bags, method, tuple(warnings))
+
+
+def _warnings(fitted: Sequence[str], values: Sequence[FittedValue], u: np.ndarray, correlation: np.ndarray,
+              condition: float, bound: float, rho: float, method: SigmaMethod) -> list[str]:
+    p = len(fitted)
+    warnings = []
     if condition > CONDITION_LIMIT:
         warnings.append(f"ill-conditioned: condition number {condition:.3g} of the scaled Jacobian "
                         f"(limit {CONDITION_LIMIT:g})")
@@ -338,17 +524,19 @@ def _summary(result, profile: Profile, fitted: Sequence[str], base_values: np.nd
             if abs(correlation[i, j]) > CORRELATION_LIMIT:
                 warnings.append(f"ill-conditioned: {fitted[i]} and {fitted[j]} correlated {correlation[i, j]:+.4f} "
                                 f"(limit ±{CORRELATION_LIMIT})")
-    for f, u in zip(fitted_values, result.x):
+    for f, x in zip(values, u):
         if f.relative_sigma > RELATIVE_SIGMA_LIMIT:
             warnings.append(f"poorly determined: {f.path} = {f.value:.4g} ± {f.sigma:.2g} "
                             f"({100 * f.relative_sigma:.0f} % > {100 * RELATIVE_SIGMA_LIMIT:.0f} %)")
-        if abs(u) >= bound - 1e-6:
+        if abs(x) >= bound - 1e-6:
             warnings.append(f"{f.path} ended on its bound ({FACTOR_BOUND:g}x from {f.base_value:g})")
+    if 0 < method.blocks < MIN_BOOTSTRAP_BLOCKS:
+        warnings.append(f"only {method.blocks} segment(s): too few for the block bootstrap; sigma is the "
+                        "Jacobian's (independent residuals assumed) with the probe-lag term, likely too small")
     if rho > 0.5:
         warnings.append(f"residuals correlated (lag-1 {rho:.2f}): the model does not follow the probe "
-                        "everywhere; the uncertainties are scaled for it but may still be low")
-    return ThermalCalibration(profile, fitted_values, correlation, condition, math.sqrt(float(r @ r) / n), n,
-                              rho, inflation, probe_lag_s, bags, tuple(warnings))
+                        "everywhere")
+    return warnings
 
 
 def calibrate_thermal(paths: Sequence[Path], **options) -> ThermalCalibration:
@@ -357,17 +545,24 @@ def calibrate_thermal(paths: Sequence[Path], **options) -> ThermalCalibration:
 
 
 _FITTED_COLUMNS = (Column("parameter", 34), Column("base", 10, ">"), Column("fitted", 10, ">"),
-                   Column("± 1 sigma", 10, ">"), Column("rel", 7, ">"))
+                   Column("± 1 sigma", 10, ">"), Column("rel", 7, ">"), Column("jacobian", 10, ">"),
+                   Column("bootstrap", 10, ">"), Column("probe lag", 10, ">"))
+
+
+def _sigma_row(f: FittedValue) -> list[str]:
+    boot = "-" if math.isnan(f.bootstrap_sigma) else fmt(f.bootstrap_sigma, 2)
+    return [f.path, fmt(f.base_value), fmt(f.value), fmt(f.sigma, 2), f"{100 * f.relative_sigma:.2f}%",
+            fmt(f.jacobian_sigma, 2), boot, fmt(f.lag_sigma, 2)]
 
 
 def calibration_text(cal: ThermalCalibration) -> str:
     lines = [f"thermal calibration over the {cal.base.value} profile: {cal.readings} probe readings in "
              f"{len(cal.bags)} bag(s), probe lag {cal.probe_lag_s:g} s",
-             text_table(_FITTED_COLUMNS, [[f.path, fmt(f.base_value), fmt(f.value), fmt(f.sigma, 2),
-                                           f"{100 * f.relative_sigma:.2f}%"] for f in cal.fitted])]
+             text_table(_FITTED_COLUMNS, [_sigma_row(f) for f in cal.fitted]),
+             cal.uncertainty.text()]
     lines.append(f"RMS residual {cal.rms_residual_c:.4f} °C; residual lag-1 autocorrelation "
-                 f"{cal.residual_autocorrelation:.2f} (sigma ×{cal.sigma_inflation:.2f}); condition number "
-                 f"{cal.condition_number:.3g}")
+                 f"{cal.residual_autocorrelation:.2f} (Jacobian sigma ×{cal.sigma_inflation:.2f}); condition "
+                 f"number {cal.condition_number:.3g}")
     corr = cal.correlation
     pairs = [f"{cal.fitted[i].path} / {cal.fitted[j].path} {corr[i, j]:+.3f}"
              for i in range(len(cal.fitted)) for j in range(i + 1, len(cal.fitted))]

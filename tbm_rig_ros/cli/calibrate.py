@@ -2,9 +2,10 @@
 
 `tbm-rig calibrate thermal BAG [BAG ...] --out profile.yaml` fits the heat scale and the
 conductances to ambient (`analysis.calibrate.FITTED_PARAMETERS`) to every probe reading of the bags
-(rises and cool-downs), prints each fitted value with its 1-sigma uncertainty, and writes a profile
-file that the simulator (`-p profile_file:=...`) and the analyser (`tbm-rig analyse --profile-file
-...`) accept.
+(rises and cool-downs), prints each fitted value with its 1-sigma uncertainty (a block bootstrap
+over the holds and cool-downs, at least the Jacobian's, with the probe lag's uncertainty
+`--probe-lag-sigma-s` in quadrature; `analysis.calibrate`), and writes a profile file that the
+simulator (`-p profile_file:=...`) and the analyser (`tbm-rig analyse --profile-file ...`) accept.
 
 `tbm-rig calibrate modal BAG --out structure.yaml [--base-structure FILE] [--band LOW HIGH]
 [--max-modes N]` identifies the rig's operating modes from the bag's accelerometer records
@@ -36,6 +37,9 @@ def register(sub) -> argparse.ArgumentParser:
                          help="the profile the fitted values override (default: physical)")
     thermal.add_argument("--probe-lag-s", type=float, default=None,
                          help="time constant of the probe (s); default: the project's probe model (8 s)")
+    thermal.add_argument("--probe-lag-sigma-s", type=float, default=None,
+                         help="1-sigma uncertainty of the probe lag (s), propagated into every sigma; default: "
+                              "half the median interval between readings")
     thermal.add_argument("--ambient-c", type=float, default=None,
                          help="ambient temperature (°C); default: each bag's first probe reading")
     thermal.add_argument("--probe-topic", default=None, help="the probe's topic when a bag has several")
@@ -55,7 +59,7 @@ def run_thermal(args) -> int:
     from tbm_rig_ros.model.profile_file import write_profile_file
     lag = DEFAULT_PROBE_LAG_S if args.probe_lag_s is None else args.probe_lag_s
     result = calibrate_thermal(args.bag, base=args.base, probe_lag_s=lag, ambient_c=args.ambient_c,
-                               probe_topic=args.probe_topic)
+                               probe_topic=args.probe_topic, probe_lag_sigma_s=args.probe_lag_sigma_s)
     path = write_profile_file(result.profile_file(), args.out)
     print(calibration_text(result))
     for warning in result.warnings:

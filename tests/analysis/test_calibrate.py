@@ -75,8 +75,10 @@ def test_calibration_recovers_the_changed_parameters(synthetic):
     assert [f.path for f in result.fitted] == list(cal.FITTED_PARAMETERS)
     for f in result.fitted:
         assert f.value == pytest.approx(truth[f.path], rel=0.03), f
-        assert abs(f.value - truth[f.path]) <= 3.0 * f.sigma, f      # the 1-sigma uncertainty covers it
-        assert 0.0 < f.relative_sigma < 0.02, f
+        assert abs(f.value - truth[f.path]) <= 2.0 * f.sigma, f      # the 1-sigma uncertainty covers it
+        # the Jacobian's sigma was 0.05-0.9 %; the stated one (bootstrap over 4 segments, probe-lag
+        # term) is larger, up to 4.4 % for the seat's conductance
+        assert f.jacobian_sigma <= f.sigma and 0.0 < f.relative_sigma < 0.06, f
     assert not result.warnings
     # the probe's own noise and quantisation: sqrt(0.03^2 + 0.1^2 / 12) = 0.042 K
     assert result.rms_residual_c == pytest.approx(math.hypot(0.03, 0.1 / math.sqrt(12)), rel=0.15)
@@ -173,3 +175,45 @@ def test_segments_are_the_holds_and_the_unloaded_stretches_after_them():
     assert [(x.kind, x.start_ns // s, x.end_ns // s, x.readings) for x in segments] == [
         ("hold", 10, 209, 200), ("hold", 210, 409, 200), ("cool-down", 410, 709, 300), ("hold", 710, 859, 150)]
     assert [x.usable for x in segments] == [True, True, True, True]
+
+
+def test_the_text_and_the_fit_record_say_how_sigma_was_made(synthetic):
+    _, result = synthetic
+    text = cal.calibration_text(result)
+    assert ("σ: block bootstrap over 4 segments (2 holds, 2 cool-downs), 2000 resamples (one Gauss-Newton "
+            "refit each), at least the Jacobian's, with probe lag ± 0.5 s in quadrature") in text
+    record = result.profile_file().fit["sigma"]
+    assert (record["blocks"], record["resamples"], record["probe_lag_sigma_s"]) == (4, 2000, 0.5)
+    for f in result.fitted:     # the written uncertainty is the stated sigma, its parts combine into it
+        parts = record["parts"][f.path]
+        assert parts["jacobian"] == f.jacobian_sigma and parts["bootstrap"] == f.bootstrap_sigma
+        assert f.sigma == pytest.approx(math.hypot(max(parts["jacobian"], parts["bootstrap"]), parts["probe_lag"]))
+    assert [o.uncertainty for o in result.profile_file().overrides] == [f.sigma for f in result.fitted]
+
+
+def test_reading_blocks_start_at_each_usable_segment():
+    s = 10**9
+    segments = (cal.Segment("hold", 10 * s, 209 * s, 200), cal.Segment("cool-down", 210 * s, 250 * s, 41),
+                cal.Segment("hold", 260 * s, 500 * s, 241))      # the cool-down is too short: no block
+    stamps = np.arange(0, 600) * s
+    bag = cal.BagData(None, "probe", stamps, np.zeros(600), 20.0, segments)  # type: ignore[arg-type]
+    blocks = cal.reading_blocks([bag, bag])
+    assert list(np.bincount(blocks)) == [260, 340, 260, 340]
+
+
+def test_the_block_bootstrap_matches_the_cluster_robust_covariance_of_a_linear_fit():
+    # a straight line through 40 blocks of 50 points whose errors share a block offset: the sd of the
+    # one-step refits is the cluster-robust sandwich (X'X)^-1 (sum_k g_k g_k') (X'X)^-1 (its
+    # textbook form, computed here), far above the white-residual sd
+    rng = np.random.default_rng(3)
+    blocks = np.repeat(np.arange(40), 50)
+    x = np.column_stack([np.ones(blocks.size), rng.uniform(-1, 1, blocks.size) + 0.5 * np.sin(blocks)])
+    r = rng.normal(0, 0.2, 40)[blocks] + rng.normal(0, 0.05, blocks.size)
+    r -= x @ np.linalg.lstsq(x, r, rcond=None)[0]          # the residuals at the optimum
+    shifts = cal.bootstrap_shifts(x, r, blocks, 4000)
+    inv = np.linalg.inv(x.T @ x)
+    g = np.array([x[blocks == k].T @ r[blocks == k] for k in range(40)])
+    sandwich = np.sqrt(np.diag(inv @ (g.T @ g) @ inv))
+    white = np.sqrt(np.diag(inv) * (r @ r) / (r.size - 2))
+    assert shifts.std(axis=0) == pytest.approx(sandwich, rel=0.1)
+    assert np.all(sandwich > 3 * white)
