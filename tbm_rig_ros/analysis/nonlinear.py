@@ -6,6 +6,13 @@ sections (1 point = period-1, N points = period-N, closed curve = quasi-periodic
 this module adds the largest Lyapunov exponent — Benettin's method for a model f(t, x),
 Rosenstein's for measured series — so the classification does not rest on pictures alone.
 
+Noise also makes a cloud and a positive Rosenstein exponent. `classify_motion` therefore has four
+classes (`MotionType`): periodic, quasi-periodic, chaotic, and "indistinguishable from noise"; for
+a measured series "chaotic" needs the surrogate test (`analysis.surrogates`) to reject linear
+Gaussian noise as well, and a cloud it cannot tell from its surrogates is noise. Section points
+count as distinct only beyond the section's own noise (`section_noise`, `point_tolerance`), so a
+periodic signal with 10 % noise shows its period's clusters, not hundreds of points.
+
 How many points a periodic section shows depends on the sampling period: once per revolution
 and once per roller pass give different counts for the same motion. `poincare_section` takes
 `period_s` from the caller, who must state which convention it is.
@@ -29,6 +36,8 @@ class MotionType(str, Enum):
     PERIODIC = "periodic"
     QUASI_PERIODIC = "quasi-periodic"
     CHAOTIC = "chaotic"
+    NOISE = "indistinguishable from noise"
+    """A section cloud whose series the surrogate test cannot tell from linear Gaussian noise."""
 
 
 def _int_at_least(name: str, value, low: int) -> int:
@@ -109,21 +118,108 @@ LYAPUNOV_TOL_PER_S = 0.05
 """Default: a largest exponent above this (1/s) counts as chaos."""
 MAX_PERIOD = 32
 """Default: the longest period-N still called periodic (the paper reports 13 points)."""
+NOISE_TOL_SIGMAS = 6.0
+"""Choice: points within this many section-noise sigmas (`section_noise`) are one: two draws of one
+Gaussian cluster are farther apart with probability ≤ exp(-36/4) = 1.2e-4 (isotropic 2-D; less if not)."""
+MAX_NOISE_FRACTION = 0.08
+"""Choice: section noise (`section_noise`, in units of the trajectory's span) above this makes the
+section a cloud. Measured on the known-answer signals (tests/analysis/test_surrogates.py,
+tests/paper/test_speed_sweep_classes.py): period-1 with 10 % noise 0.030 (low-passed) and 0.058
+(the 3X tone through the paper's filter, whose (a, da/dt) plane keeps much of the noise); white
+noise through that filter 0.119, AR(1) 0.16, Lorenz 0.19. 0.08 sits between 0.058 and 0.119."""
+ORDER_FRACTION = 0.9
+"""Choice: a period-N section revisits its clusters in order (k and k + N in the same one) at least this often."""
+
+
+def section_noise(points, max_lag: int = MAX_PERIOD) -> float:
+    """Noise of a Poincaré section, from repetition: √(Σ σ_i²) over its coordinates (points' units).
+
+    Estimator: the lag N = 1 … min(max_lag, n // 2) whose pairs (k, k + N) have the smallest median
+    distance is taken as the period; for the true period those pairs differ by noise alone, two
+    independent draws of N(0, σ_i²) in coordinate i, so σ_i = MAD of the differences / (0.6745 √2)
+    (robust to a few outliers). For a cloud every lag's differences are the cloud's size, for a
+    quasi-periodic section the drift along the curve over the lag: the estimate is then an upper
+    bound on the noise, and `classify_motion` uses it only when it is small against the trajectory
+    (`MAX_NOISE_FRACTION`) and checks the clusters are revisited in order. 0.0 below 2 points."""
+    pts = _points("points", points)
+    lags = range(1, min(_int_at_least("max_lag", max_lag, 1), pts.shape[0] // 2) + 1)
+    if len(lags) == 0:
+        return 0.0
+    best = min(lags, key=lambda n: float(np.median(np.linalg.norm(pts[n:] - pts[:-n], axis=1))))
+    diff = pts[best:] - pts[:-best]
+    mad = np.median(np.abs(diff - np.median(diff, axis=0)), axis=0)
+    return float(np.sqrt(np.sum((mad / (0.6745 * np.sqrt(2.0))) ** 2)))
+
+
+def point_tolerance(section_points, *, point_tol: float | None = None, scale: float | None = None,
+                    max_period: int = MAX_PERIOD) -> float:
+    """The distinct-point tolerance `classify_motion` uses: `point_tol` (default `REL_POINT_TOL` ×
+    the section's largest span, 1e-12 if all points coincide), widened to `NOISE_TOL_SIGMAS` ×
+    `section_noise` when that noise is at most `MAX_NOISE_FRACTION` × `scale` (the trajectory's
+    extent in the points' units; default the section's largest span) and the section is periodic at
+    the wider tolerance (≤ `max_period` clusters, each visited twice on average, in order). So a
+    periodic section counts its clusters, not its noisy points, and any other keeps `point_tol`."""
+    pts = _points("section_points", section_points)
+    span = float(np.max(np.ptp(pts, axis=0)))
+    if point_tol is None:
+        tol = REL_POINT_TOL * span if span > 0 else 1e-12
+    else:
+        tol = checks.positive("point_tol", point_tol)
+    sigma = section_noise(pts)
+    extent = span if scale is None else checks.positive("scale", scale)
+    if sigma > MAX_NOISE_FRACTION * extent or NOISE_TOL_SIGMAS * sigma <= tol:
+        return tol
+    wide = NOISE_TOL_SIGMAS * sigma
+    return wide if _periodic_at(pts, wide, _int_at_least("max_period", max_period, 1)) else tol
+
+
+def _periodic_at(pts: np.ndarray, tol: float, max_period: int) -> bool:
+    n_distinct = count_distinct_points(pts, tol)
+    return n_distinct <= max_period and pts.shape[0] >= 2 * n_distinct and _revisits_in_order(pts, tol, n_distinct)
+
+
+def is_cloud(section_points, *, scale: float | None = None) -> bool:
+    """True if the section does not repeat to within `MAX_NOISE_FRACTION` × `scale` at any lag up
+    to `MAX_PERIOD` (see `section_noise`): a cloud, not points or a curve."""
+    pts = _points("section_points", section_points)
+    extent = float(np.max(np.ptp(pts, axis=0))) if scale is None else checks.positive("scale", scale)
+    return section_noise(pts) > MAX_NOISE_FRACTION * extent
+
+
+def _revisits_in_order(pts: np.ndarray, tol: float, n_clusters: int) -> bool:
+    """Each point's nearest cluster representative equals that of the point n_clusters later."""
+    reps = np.empty_like(pts)
+    n = 0
+    for p in pts:
+        if n == 0 or np.min(np.sqrt(np.sum((reps[:n] - p) ** 2, axis=1))) > tol:
+            reps[n] = p
+            n += 1
+    labels = np.argmin(np.linalg.norm(pts[:, None, :] - reps[None, :n, :], axis=2), axis=1)
+    same = labels[n_clusters:] == labels[:-n_clusters]
+    return bool(np.mean(same) >= ORDER_FRACTION)
 
 
 def classify_motion(section_points, lyapunov: float, *, point_tol: float | None = None,
                     lyapunov_tol_per_s: float = LYAPUNOV_TOL_PER_S,
-                    max_period: int = MAX_PERIOD) -> MotionType:
-    """Periodic, quasi-periodic or chaotic, from a Poincaré section and the largest exponent.
+                    max_period: int = MAX_PERIOD, scale: float | None = None,
+                    surrogate_rejects: bool | None = None) -> MotionType:
+    """Periodic, quasi-periodic, chaotic or indistinguishable from noise, from a Poincaré section,
+    the largest exponent and (for a measured series) the surrogate test's decision.
 
     Thresholds (documented defaults, all overridable):
-    - lyapunov > `lyapunov_tol_per_s` (1/s)                     → chaotic;
-    - otherwise, N distinct section points (tolerance `point_tol`, default `REL_POINT_TOL` × the
-      largest coordinate span of the section, absolute 1e-12 if all points coincide) with
-      N ≤ `max_period` and every cluster visited at least twice on average (n_points ≥ 2N)
-                                                                → periodic (period-N);
+    - lyapunov > `lyapunov_tol_per_s` (1/s) and the surrogate test rejects linear Gaussian noise
+      (`surrogate_rejects` True; None: no test, for an exponent from a model's own equations)
+                                                                → chaotic;
+    - otherwise, N distinct section points (tolerance `point_tolerance`: `point_tol`, widened to
+      the section's noise level when that is small against `scale`) with N ≤ `max_period`, every
+      cluster visited at least twice on average (n_points ≥ 2N) and visited in order (point k and
+      k + N in one cluster for `ORDER_FRACTION` of k)           → periodic (period-N);
+    - otherwise, a cloud (`is_cloud`) that the surrogate test did not tell from noise
+      (`surrogate_rejects` False)                                → indistinguishable from noise;
     - otherwise                                                 → quasi-periodic.
-    A section too short to repeat is therefore never called periodic: use more periods.
+    `scale` is the trajectory's extent in the points' units (callers that divide the section by the
+    trajectory's span pass 1.0); default the section's own largest span. A section too short to
+    repeat is never called periodic: use more periods.
     """
     pts = _points("section_points", section_points)
     lam = float(lyapunov)
@@ -131,16 +227,14 @@ def classify_motion(section_points, lyapunov: float, *, point_tol: float | None 
         raise AnalysisError(f"argument 'lyapunov' must be a finite number (1/s); got {lyapunov!r}")
     lam_tol = checks.positive("lyapunov_tol_per_s", lyapunov_tol_per_s)
     period_max = _int_at_least("max_period", max_period, 1)
-    if lam > lam_tol:
+    if surrogate_rejects is not None and not isinstance(surrogate_rejects, (bool, np.bool_)):
+        raise AnalysisError(f"argument 'surrogate_rejects' must be True, False or None; got {surrogate_rejects!r}")
+    if lam > lam_tol and surrogate_rejects is not False:
         return MotionType.CHAOTIC
-    if point_tol is None:
-        span = float(np.max(np.ptp(pts, axis=0)))
-        tol = REL_POINT_TOL * span if span > 0 else 1e-12
-    else:
-        tol = checks.positive("point_tol", point_tol)
-    n_distinct = count_distinct_points(pts, tol)
-    if n_distinct <= period_max and pts.shape[0] >= 2 * n_distinct:
+    if _periodic_at(pts, point_tolerance(pts, point_tol=point_tol, scale=scale, max_period=period_max), period_max):
         return MotionType.PERIODIC
+    if surrogate_rejects is False and is_cloud(pts, scale=scale):
+        return MotionType.NOISE
     return MotionType.QUASI_PERIODIC
 
 

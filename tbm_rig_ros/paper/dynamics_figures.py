@@ -8,7 +8,9 @@ explicit conventions: once per roller pass and once per revolution of the cutter
 Lyapunov exponent is the bearing subsystem's alone (``model.dynamics.lyapunov``: variational
 equations with QR re-orthonormalisation), with its value at half the record beside it
 (convergence). The bifurcation diagram runs over speed, and a grid over speed, clearance and load
-gives each point's section count and exponent. Fig. 13 runs the fast solver with chipping over
+gives each point's section count and exponent. The class (`motion_class`) is one of
+`nonlinear.MotionType`'s four; "chaotic" needs a positive exponent and, where the test can change
+the class, the IAAFT surrogate test on hub x (`analysis.surrogates`) to reject linear noise. Fig. 13 runs the fast solver with chipping over
 8 seeds (``paper.dynamics_stats``), through the DH5980's nominal band, and reports peak and the
 orders as mean ± sd with the base X stated: roller pass and cutter rotation.
 """
@@ -18,9 +20,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.signal
 
 import tbm_rig_ros.analysis.nonlinear as nonlinear
 import tbm_rig_ros.analysis.spectra as spectra
+import tbm_rig_ros.analysis.surrogates as surrogates
 from tbm_rig_ros.analysis.hold_signals import ORDERS, OrderBase
 from tbm_rig_ros.analysis.replay import dh5980_band
 from tbm_rig_ros.analysis.workers import WorkerPool
@@ -38,7 +42,9 @@ FIG12_SPEEDS_RPM = tuple(PAPER_FIG12_CLAIM)
 FIG12_LOAD_N, FIG12_INTERFERENCE_UM = PAPER_VIBRATION_LOAD_N, PAPER_OPTIMUM_INTERFERENCE_UM   # not stated for Fig. 12
 SECTION_PERIODS, SKIP_PERIODS = 30, 5   # roller passes in a section (transient), periods skipped
 REVOLUTIONS = 20                        # revolutions in the per-revolution section (fast solver)
-POINT_TOL = 1e-3            # of the trajectory's span, in each coordinate
+POINT_TOL = 1e-3            # of the trajectory's span, in each coordinate (widened to the section's noise)
+SURROGATE_RATE_HZ = 2000.0              # choice: as the speed sweep's (paper.speed_sweep.ROSENSTEIN_RATE_HZ)
+SURROGATE_EMBEDDING = (6, 3)            # choice: embedding dim, delay (samples), as the speed sweep's
 LYAPUNOV_RECORD_S = 0.5                 # converged to ~1e-4 by 0.5 s (tests/model/dynamics/test_lyapunov.py)
 BIFURCATION_SPEEDS_RPM = tuple(np.arange(10.0, 40.01, 2.5))
 GRID_SPEEDS_RPM = (10.0, 20.0, 30.0, 40.0)
@@ -133,10 +139,26 @@ def roller_pass_section(config: DynamicsConfig, solver: Solver, failure: str,
     return result, section_points(result, 1.0 / result.roller_pass_hz)
 
 
-def motion_class(section: np.ndarray, lyapunov_per_s: float) -> tuple[str, int]:
-    """The motion class from a section and the largest exponent, and the section's distinct points."""
-    return (nonlinear.classify_motion(section, lyapunov_per_s, point_tol=POINT_TOL).value,
-            nonlinear.count_distinct_points(section, POINT_TOL))
+def motion_class(section: np.ndarray, lyapunov_per_s: float, series: np.ndarray | None = None) -> tuple[str, int]:
+    """The motion class from a section (in units of the trajectory's span) and the largest exponent,
+    and the section's distinct points beyond its noise (`nonlinear.point_tolerance`). `series`
+    (`surrogate_series`) is the IAAFT test's input, run only where it can change the class: a
+    positive exponent (chaos needs the test to reject) or a section cloud (noise if it does not)."""
+    needed = series is not None and (lyapunov_per_s > nonlinear.LYAPUNOV_TOL_PER_S
+                                     or nonlinear.is_cloud(section, scale=1.0))
+    rejects = surrogates.surrogate_test(series, *SURROGATE_EMBEDDING).rejects if needed else None
+    tol = nonlinear.point_tolerance(section, point_tol=POINT_TOL, scale=1.0)
+    return (nonlinear.classify_motion(section, lyapunov_per_s, point_tol=POINT_TOL, scale=1.0,
+                                      surrogate_rejects=rejects).value,
+            nonlinear.count_distinct_points(section, tol))
+
+
+def surrogate_series(result) -> np.ndarray:
+    """Hub x of a simulation at ~`SURROGATE_RATE_HZ`, at most `surrogates.MAX_SAMPLES` of it."""
+    fs = 1.0 / float(result.t_s[1] - result.t_s[0])
+    factor = max(1, int(round(fs / SURROGATE_RATE_HZ)))
+    x = scipy.signal.decimate(result.hub_x_m, factor) if factor > 1 else np.asarray(result.hub_x_m)
+    return x[: surrogates.MAX_SAMPLES]
 
 
 def deterministic_stability(rig: RigParameters, load_n: float, speed_rpm: float, interference_um: float,
@@ -149,7 +171,7 @@ def deterministic_stability(rig: RigParameters, load_n: float, speed_rpm: float,
     result, by_pass = roller_pass_section(config, solver, f"Fig. 12, {speed_rpm:g} rpm")
     by_rev = _per_revolution_points(config) if per_revolution else None
     lyap = bearing_exponent(config)
-    verdict, points = motion_class(by_pass, lyap.largest_per_s)
+    verdict, points = motion_class(by_pass, lyap.largest_per_s, surrogate_series(result))
     row = StabilityRow(speed_rpm, result.roller_pass_hz, points,
                        0 if by_rev is None else nonlinear.count_distinct_points(by_rev, POINT_TOL),
                        lyap.largest_per_s, lyap.largest_at_half_per_s, lyap.record_s, lyap.linear_rate_per_s,
@@ -179,10 +201,10 @@ def bifurcation_grid(rig: RigParameters, speeds=GRID_SPEEDS_RPM, clearances_um=G
             for speed in speeds:
                 config = DynamicsConfig(load, speed, FIG12_INTERFERENCE_UM, rig=rig, clearance_m=clearance * 1e-6,
                                         include_chipping=False)
-                _, section = roller_pass_section(config, Solver.FAST, f"bifurcation grid, {load:g} N, "
-                                                 f"{clearance:g} µm, {speed:g} rpm", GRID_PASSES)
+                result, section = roller_pass_section(config, Solver.FAST, f"bifurcation grid, {load:g} N, "
+                                                      f"{clearance:g} µm, {speed:g} rpm", GRID_PASSES)
                 lyap = bearing_exponent(config, GRID_LYAPUNOV_S).largest_per_s
-                verdict, count = motion_class(section, lyap)
+                verdict, count = motion_class(section, lyap, surrogate_series(result))
                 points.append(GridPoint(load, clearance, speed, count, lyap, verdict))
     return points
 

@@ -16,7 +16,7 @@ from tbm_rig_ros.analysis.workers import WorkerPool
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig, Solver
 from tbm_rig_ros.paper.dynamics_figures import (LYAPUNOV_RECORD_S, bearing_exponent, motion_class,
-                                                roller_pass_section)
+                                                roller_pass_section, surrogate_series)
 from tbm_rig_ros.paper.dynamics_stats import (DURATION_S, SEEDS, PointStats, SensorStats, Spread,
                                               point_statistics)
 from tbm_rig_ros.paper.published import PAPER_VIBRATION_LOAD_N
@@ -49,8 +49,8 @@ def grid_point(rig: RigParameters, speed_rpm: float, interference_um: float, see
     deterministic = DynamicsConfig(PAPER_VIBRATION_LOAD_N, speed_rpm, interference_um, rig=rig,
                                    include_chipping=False)
     lyap = bearing_exponent(deterministic, record_s)
-    _, section = roller_pass_section(deterministic, Solver.FAST, f"{speed_rpm:g} rpm, {interference_um:g} µm")
-    verdict, points = motion_class(section, lyap.largest_per_s)
+    result, section = roller_pass_section(deterministic, Solver.FAST, f"{speed_rpm:g} rpm, {interference_um:g} µm")
+    verdict, points = motion_class(section, lyap.largest_per_s, surrogate_series(result))
     stats: PointStats = point_statistics(rig, PAPER_VIBRATION_LOAD_N, speed_rpm, interference_um, seeds, duration_s,
                                          workers)
     return {"speed_rpm": speed_rpm, "interference_um": interference_um,

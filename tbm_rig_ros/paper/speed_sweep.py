@@ -4,11 +4,15 @@ The paper reads phase trajectories and Poincaré sections of its simulation (per
 40 rpm, chaotic at 30 rpm). Here the same tools run on the recorded acceleration: the phase plane
 is (a, da/dt) of the filtered seat-X signal (the rig measures acceleration, not displacement), the
 section is stroboscopic once per roller pass, the largest Lyapunov exponent is Rosenstein's on the
-signal decimated to `ROSENSTEIN_RATE_HZ`, and `nonlinear.classify_motion` gives the class. The
-model column is the replayed model through the same pipeline. A noise-driven signal (rock
-chipping, sensor noise) gives positive Rosenstein exponents whatever the underlying dynamics: the
-class from data says what the data look like, not what a deterministic model would do.
-"""
+signal decimated to `ROSENSTEIN_RATE_HZ`, and `nonlinear.classify_motion` gives one of four
+classes: periodic, quasi-periodic, chaotic, indistinguishable from noise. The model column is the
+replayed model through the same pipeline. A noise-driven signal (rock chipping, sensor noise)
+gives positive Rosenstein exponents whatever the underlying dynamics, so "chaotic" also needs the
+IAAFT surrogate test (`analysis.surrogates`: 19 surrogates of the decimated series, at most
+`SURROGATE_SAMPLES` of it, nonlinear prediction error, 95 % one-sided) to reject linear Gaussian
+noise; a section cloud the test cannot tell from its surrogates is "indistinguishable from noise".
+Poincaré points count as distinct only beyond the section's noise (`nonlinear.point_tolerance`).
+The test runs only where it can change the class (`motion_of`), ~0.3-0.5 s per signal."""
 
 from __future__ import annotations
 
@@ -18,6 +22,7 @@ import numpy as np
 import scipy.signal
 
 import tbm_rig_ros.analysis.nonlinear as nonlinear
+import tbm_rig_ros.analysis.surrogates as surrogates
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.hold_signals import HoldSignal, OrderBase
 from tbm_rig_ros.analysis.holds import Hold
@@ -30,6 +35,8 @@ ROSENSTEIN_S = 4.0
 EMBEDDING_DIM, DELAY_SAMPLES, THEILER_SAMPLES, FIT_SAMPLES = 6, 3, 50, 20
 SKIP_PERIODS = 1                          # the first roller pass: one-sided derivative at the start
 TRAJECTORY_PASSES = 3                     # roller passes of the phase trajectory drawn in the figure
+SURROGATE_SEED = 0                        # choice: the IAAFT surrogates' seed (reproducible report)
+SURROGATE_SAMPLES = 4096                  # choice: the test's stretch, ~2 s at ROSENSTEIN_RATE_HZ (runtime)
 
 
 @dataclass(frozen=True)
@@ -39,6 +46,8 @@ class Stability:
     section_points: int
     section: np.ndarray          # (n, 2) per roller pass: a, da/dt
     trajectory: np.ndarray       # (n, 2): a, da/dt over the first TRAJECTORY_PASSES
+    surrogate: surrogates.SurrogateTest | None = None   # None: not needed (see `motion_of`) or too short
+    point_tol: float = nonlinear.REL_POINT_TOL           # of the trajectory's span, as used for the count
 
 
 def stability_of(signal: HoldSignal, speed_rpm: float) -> Stability:
@@ -48,28 +57,56 @@ def stability_of(signal: HoldSignal, speed_rpm: float) -> Stability:
     t = np.arange(x.size) / fs
     period = 1.0 / OrderBase.ROLLER_PASS.frequency_hz(speed_rpm)
     xs, vs = nonlinear.poincare_section(t, a, dadt, period, skip_periods=SKIP_PERIODS)
-    section = np.column_stack((xs, vs))
-    lyap = _rosenstein(x, fs)
-    span = np.array([np.ptp(a), np.ptp(dadt)])   # points count as one within 1e-3 of the trajectory's span
+    span = np.array([np.ptp(a), np.ptp(dadt)])   # the section in units of the trajectory's span
     span[span == 0] = 1.0
-    count = nonlinear.count_distinct_points(section / span, nonlinear.REL_POINT_TOL) if len(section) else 0
-    motion = nonlinear.classify_motion(section / span, lyap if lyap is not None else 0.0,
-                                       point_tol=nonlinear.REL_POINT_TOL).value if len(section) else "—"
-    if lyap is None and len(section):
-        motion += " (by section only)"
+    section = np.column_stack((xs, vs))
+    y = _decimated(x, fs)
+    lyap = _rosenstein(y, fs / max(1, int(round(fs / ROSENSTEIN_RATE_HZ))))
     n = min(a.size, int(fs / OrderBase.ROLLER_PASS.frequency_hz(speed_rpm)) * TRAJECTORY_PASSES)
-    return Stability(motion, lyap, count, section, np.column_stack((a[:n], dadt[:n])))
+    trajectory = np.column_stack((a[:n], dadt[:n]))
+    if not len(section):
+        return Stability("—", lyap, 0, section, trajectory)
+    motion, test, tol = motion_of(section / span, lyap, y)
+    count = nonlinear.count_distinct_points(section / span, tol)
+    return Stability(motion, lyap, count, section, trajectory, test, tol)
 
 
-def _rosenstein(x: np.ndarray, fs: float) -> float | None:
+def motion_of(section: np.ndarray, lyap: float | None, y: np.ndarray) -> tuple[str, surrogates.SurrogateTest | None, float]:
+    """(class, surrogate test, distinct-point tolerance) of a section in units of the trajectory's
+    span. The IAAFT test on the decimated series `y` runs only when it can change the class: a
+    positive exponent (chaos needs the test to reject) or a cloud (noise if it does not)."""
+    lam = 0.0 if lyap is None else lyap
+    needed = lam > nonlinear.LYAPUNOV_TOL_PER_S or nonlinear.is_cloud(section, scale=1.0)
+    test = _surrogate_test(y) if needed else None
+    motion = nonlinear.classify_motion(section, lam, point_tol=nonlinear.REL_POINT_TOL, scale=1.0,
+                                       surrogate_rejects=None if test is None else test.rejects).value
+    if lyap is None:
+        motion += " (by section only)"
+    return motion, test, nonlinear.point_tolerance(section, point_tol=nonlinear.REL_POINT_TOL, scale=1.0)
+
+
+def _decimated(x: np.ndarray, fs: float) -> np.ndarray:
+    """The signal at ~`ROSENSTEIN_RATE_HZ`, its first `ROSENSTEIN_S`: what the exponent and the
+    surrogate test see."""
     factor = max(1, int(round(fs / ROSENSTEIN_RATE_HZ)))
     y = scipy.signal.decimate(x, factor) if factor > 1 else x
-    y = y[: int(ROSENSTEIN_S * fs / factor)]
+    return y[: int(ROSENSTEIN_S * fs / factor)]
+
+
+def _rosenstein(y: np.ndarray, rate_hz: float) -> float | None:
     try:
-        return nonlinear.largest_lyapunov_rosenstein(y, fs / factor, EMBEDDING_DIM, DELAY_SAMPLES,
+        return nonlinear.largest_lyapunov_rosenstein(y, rate_hz, EMBEDDING_DIM, DELAY_SAMPLES,
                                                      THEILER_SAMPLES, FIT_SAMPLES)
     except AnalysisError:
         return None   # too short or exactly repeating
+
+
+def _surrogate_test(y: np.ndarray) -> surrogates.SurrogateTest | None:
+    try:
+        return surrogates.surrogate_test(y, EMBEDDING_DIM, DELAY_SAMPLES, seed=SURROGATE_SEED,
+                                         max_samples=SURROGATE_SAMPLES)
+    except AnalysisError:
+        return None   # too short or constant: classified as without the test
 
 
 def stability_rows(bag: str, hold: Hold, topic: str, measured: Stability, model: Stability) -> list[PaperRow]:
@@ -88,9 +125,25 @@ def stability_rows(bag: str, hold: Hold, topic: str, measured: Stability, model:
                  paper=PAPER_FIG12_ATTRACTORS.get(round(hold.speed_rpm)),
                  paper_ref=f"Sec. 3.3: {PAPER_FIG12_ATTRACTORS[round(hold.speed_rpm)]} periodic attractors "
                            "(section convention not stated)" if round(hold.speed_rpm) in PAPER_FIG12_ATTRACTORS else "",
-                 note=f"of {len(measured.section)} sections; tolerance {nonlinear.REL_POINT_TOL:g} of the span",
-                 **common),
+                 note=f"of {len(measured.section)} sections; tolerance {measured.point_tol:.3g} of the span "
+                      f"(model {model.point_tol:.3g}): {nonlinear.REL_POINT_TOL:g}, or {nonlinear.NOISE_TOL_SIGMAS:g} σ "
+                      "of the section's noise when that is small", **common),
+        PaperRow(figure="Fig. 12", quantity=f"{topic} nonlinear prediction error (IAAFT surrogate test)", unit="",
+                 measured=_error(measured), model=_error(model),
+                 note=f"measured: {_test_note(measured)}; model: {_test_note(model)}", **common),
     ]
+
+
+def _error(stability: Stability) -> float | None:
+    return None if stability.surrogate is None else stability.surrogate.statistic
+
+
+def _test_note(stability: Stability) -> str:
+    test = stability.surrogate
+    if test is None:
+        return "not run (the class does not depend on it)"
+    return (f"{len(test.surrogate_statistics)} IAAFT surrogates, smallest error {min(test.surrogate_statistics):.3f}, "
+            f"{test.samples} samples: {'rejects' if test.rejects else 'does not reject'} linear Gaussian noise (95 %)")
 
 
 def deterministic_rows(bag: str, hold: Hold, rig) -> list[PaperRow]:

@@ -439,8 +439,8 @@ CLAIMS: tuple[Claim, ...] = (
                      PAPER_FIG12_CLAIM)),
     Claim("fig12-motion-measured", "stability",
           f"Sec. 3.3 / Fig. 12: the motion is {_fig12_text()} — read from the emulated rig's measured acceleration",
-          "class: the measured signal's motion class (phase plane, Poincaré section, Rosenstein exponent) at each "
-          "speed equals the paper's",
+          "class: the measured signal's motion class (phase plane, Poincaré section, Rosenstein exponent, IAAFT "
+          "surrogate test; 'indistinguishable from noise' is none of the paper's words) at each speed equals the paper's",
           class_rule(Pick("stability", ("Fig. 12",), "accel motion class"), "measured", PAPER_FIG12_CLAIM)),
     Claim("fig12-attractors", "stability",
           "Sec. 3.3 / Fig. 12: " + ", ".join(f"{n} periodic attractors at {s:g} rpm"
