@@ -25,16 +25,29 @@ frequency domain decomposition" (2001):
 4. Modes are the peaks of that cleaned s1, lightly smoothed (``SMOOTH_BINS``; the smoothing only
    locates peaks: a noise wiggle's prominence shrinks, a mode's does not), with ``PROMINENCE_DB``
    of prominence, inside the band; at most ``max_modes``, the most prominent. A peak still under
-   the tone width is reported as a tone.
+   the tone width is reported as a tone. A mode masked in s1 by a stronger neighbour (the 24 Hz mode
+   6 Hz above the emulator's 18 Hz one) shows as a peak of s2: a peak of the smoothed, bridged s2 with
+   ``PROMINENCE_DB`` is a candidate where no s1 peak lies within an s1 half-power width (there s2 is
+   that peak's leakage) and u1 has left the nearest s1 peak's shape (MAC < ``MAC_THRESHOLD``: the
+   neighbour's bell has ended, another mode shares s1). Its EFDD runs on the spectrum with the
+   neighbour's shape projected out (P G P, P = I - u u^H); it is kept if it decays like one mode,
+   within that peak's half-power width and not within an s1 peak's (that mode again). Candidates that
+   fail are not listed (s2 is mostly the noise floor). s1 modes come first in ``max_modes``.
 5. EFDD per mode: the SDOF bell is the run of lines around the peak where one of the singular
    vectors (the best-matching one: past a neighbour's crossing the mode may live in s2) keeps a MAC
    to the peak's u1 >= ``MAC_THRESHOLD``, its singular value within ``BELL_FLOOR_DB`` of the peak
    (tone lines pass, bridged). With one channel the MAC is always 1 and the floor alone ends it.
    The bell, divided by (2 pi f)^4 (the modal displacement's spectrum: the exact SDOF correlation
    for a force flat across the bell), is inverse-transformed to a correlation function. Its
-   extrema between ``FIT_RANGE`` (normalised to lag 0) give the logarithmic decrement (a straight
-   line through ln|extremum| against the half-period count), its zero crossings in the same span
-   the damped period; f_n = f_d / sqrt(1 - zeta^2). A peak whose correlation gives fewer than
+   extrema (normalised to lag 0) after the first ``SKIP_EXTREMA``, from ``FIT_RANGE[0]`` down to
+   ``FIT_RANGE[1]`` (down to ``LONG_FIT_FLOOR`` when that holds under ``LONG_FIT_EXTREMA``), give the
+   logarithmic decrement (a straight line through ln|extremum| against the half-period count), its
+   zero crossings up to the last fitted extremum the damped period; f_n = f_d / sqrt(1 - zeta^2).
+   Choice, measured: the first extrema carry a neighbour's tail ringing in the bell (the emulator's
+   320 Hz mode holds the 180 Hz one's in the seat channel: fitted 0.9 .. 0.2 from the first it read
+   +47 .. +54 % of the truth's damping on four seeds); skipping three (as pyOMA2's EFDD does) and
+   reading a short decay down to 0.1 gives +5 .. +13 % there, and leaves the ten synthetic records'
+   -9 .. +14 % at -10 .. +15 %. Fitting every mode down to 0.1 would give -23 % on one of them. A peak whose correlation gives fewer than
    ``MIN_EXTREMA`` extrema in that span does not decay like one mode and is rejected (so is a mode
    damped above zeta ~0.15, whose envelope crosses that span in under three half-periods).
 6. The bell's rectangular cut (where a neighbouring mode takes the singular vectors over) biases
@@ -47,15 +60,14 @@ frequency domain decomposition" (2001):
 Checked against pyOMA2 1.4.3 on the same records (``tests/analysis/test_modal_vs_pyoma2.py``; ten
 seeds of the synthetic record, four of the emulator's). Synthetic, three channels, 20 Hz zeta 0.02
 and 45 Hz zeta 0.03: frequencies within 0.3 % of the truth (pyOMA2's SSI 0.3 %, its EFDD 0.8 %),
-damping -9 .. +14 % (its SSI-cov -9 .. +8 %), MAC >= 0.9998 with the truth and with its FDD and SSI.
+damping -10 .. +15 % (its SSI-cov -9 .. +8 %), MAC >= 0.9998 with the truth and with its FDD and SSI.
 pyOMA2's EFDD as shipped reads +69 .. +101 % damping (its bell is sqrt(s1)); the same code given s1
-reads -2 .. +17 %, within 7 % of this module. The emulator's record (light model, default structure,
-120 s, seed 0): here 18.06 Hz zeta 0.053, 180.2 Hz 0.050, 321.6 Hz 0.061; pyOMA2's SSI 18.09 / 0.053,
-23.96 / 0.050, 180.07 / 0.049, 320.9 / 0.039. Two weaknesses show there (strict xfails): the 24 Hz
-mode next to the 18 Hz one is not picked (only peaks of s1 are), and the 320 Hz mode's damping reads
-+52 .. +60 % over pyOMA2's SSI, its shape a MAC of 0.93 with the structure's: its bell holds the 180 Hz mode's tail in the seat channel, which
-rings in the correlation's first extrema (fitted over 0.5 .. 0.1 instead of ``FIT_RANGE`` it reads
-0.044); pyOMA2's EFDD skips the first three extrema, its SSI separates the modes.
+reads -2 .. +17 %. The emulator's record (light model, default structure, 120 s, seed 0): here
+18.08 Hz zeta 0.052, 23.94 / 0.045, 180.0 / 0.050, 322.3 / 0.045; pyOMA2's SSI 18.09 / 0.053,
+23.96 / 0.050, 180.07 / 0.049, 320.9 / 0.039; the structure 18 / 24 / 180 / 320 Hz, 0.05 / 0.05 /
+0.05 / 0.04. The shapes of the 24 Hz mode (MAC 0.86 with the structure's: with two channels the
+filtered spectrum's shape is orthogonal to the 18 Hz one) and of the 320 Hz mode (0.93: the 180 Hz
+mode's tail in the seat channel) stay strict xfails.
 
 Output-only identification gives frequencies, damping ratios and relative shapes, never modal
 masses: ``structure_from_identification`` replaces only natural_frequency_hz and damping_ratio of
@@ -99,6 +111,9 @@ SMOOTH_BINS = 5
 MAC_THRESHOLD = 0.8
 BELL_FLOOR_DB = 20.0
 FIT_RANGE = (0.9, 0.2)
+SKIP_EXTREMA = 3
+LONG_FIT_EXTREMA = 12
+LONG_FIT_FLOOR = 0.1
 MIN_EXTREMA = 3
 COMPLETION_PASSES = 2
 """Re-reads of the decay with the lines outside the bell filled by the SDOF of the previous estimate."""
@@ -305,33 +320,60 @@ def _line(fdd: _Fdd, frequency_hz: float) -> int:
     return int(round(frequency_hz / fdd.resolution_hz))
 
 
-def _mode_peaks(s1: np.ndarray, lo: int, hi: int, max_modes: int) -> list[tuple[int, float]]:
-    """(line, prominence dB) of the most prominent peaks of the smoothed s1, refined on s1."""
-    smooth = np.convolve(_db(s1), np.ones(SMOOTH_BINS) / SMOOTH_BINS, mode="same")
+def _mode_peaks(level: np.ndarray, lo: int, hi: int, max_modes: int) -> list[tuple[int, float]]:
+    """(line, prominence dB) of the most prominent peaks of the smoothed ``level``, refined on it."""
+    smooth = np.convolve(_db(level), np.ones(SMOOTH_BINS) / SMOOTH_BINS, mode="same")
     peaks, prominences = _band_peaks(smooth, lo, hi)
     order = np.argsort(prominences)[::-1][:max_modes]
     half = SMOOTH_BINS // 2
-    refined = [(int(max(p - half, 0) + np.argmax(s1[max(p - half, 0):p + half + 1])), float(prominences[k]))
+    refined = [(int(max(p - half, 0) + np.argmax(level[max(p - half, 0):p + half + 1])), float(prominences[k]))
                for k, p in zip(order, peaks[order])]
     return sorted(refined)
 
 
+def _masked_peaks(fdd: _Fdd, s1: np.ndarray, toned: np.ndarray, lo: int, hi: int,
+                  first: Sequence[tuple[int, float]]) -> list[tuple[int, int, float]]:
+    """(line, line of the masking s1 peak, prominence dB) of each peak of s2 (tones bridged) that may be a
+    mode a stronger neighbour masks in s1: with ``PROMINENCE_DB`` (smoothed s2), no s1 peak within an s1
+    half-power width of it (that is the s1 peak's leakage into s2), and u1 there no longer the nearest s1
+    peak's shape (MAC < ``MAC_THRESHOLD``: the neighbour's bell has ended, another mode shares s1)."""
+    if fdd.s.shape[1] < 2 or not first:
+        return []
+    s2 = _bridged(fdd.s[:, 1], toned)
+    taken = [(p, _half_power_width_bins(s1, p)) for p, _ in first]
+    found = []
+    for p, prom in _mode_peaks(s2, lo, hi, hi - lo):
+        q = min(taken, key=lambda t: abs(t[0] - p))[0]
+        if all(abs(p - t) > width for t, width in taken) and _mac(fdd.u1[p][:, None], fdd.u1[q])[0] < MAC_THRESHOLD:
+            found.append((p, q, prom))
+    return found
+
+
+def _projected(fdd: _Fdd, shape: np.ndarray) -> _Fdd:
+    """The FDD of P G P, P = I - u u^H: the cross-spectral matrix with the mode of shape ``u`` filtered out."""
+    g = np.einsum("fik,fk,fjk->fij", fdd.u, fdd.s, np.conj(fdd.u))
+    proj = np.eye(shape.size) - np.outer(shape, np.conj(shape)) / np.vdot(shape, shape).real
+    u, s, _ = np.linalg.svd(proj @ g @ proj)
+    return _Fdd(fdd.frequency_hz, s, u, fdd.resolution_hz, fdd.rate_hz)
+
+
 # --- EFDD ------------------------------------------------------------------------------------------
 
-def _bell(fdd: _Fdd, s1: np.ndarray, toned: np.ndarray, peak: int) -> tuple[int, int, np.ndarray]:
-    """[first, last] line of the SDOF bell around ``peak`` and its values per line: at each line the
-    singular value whose vector matches the peak's (a neighbour may hold s1 there), tone lines bridged."""
+def _bell(fdd: _Fdd, level: np.ndarray, toned: np.ndarray, peak: int, k: int) -> tuple[int, int, np.ndarray]:
+    """[first, last] line of the SDOF bell around ``peak`` of ``level`` (singular value k, tones bridged) and
+    its values per line: at each line the singular value whose vector matches the peak's (a neighbour may
+    hold s1 there), tone lines bridged."""
     clean = np.flatnonzero(~toned)
-    ref = fdd.u1[clean[np.argmin(np.abs(clean - peak))]] if clean.size else fdd.u1[peak]
+    ref = fdd.u[clean[np.argmin(np.abs(clean - peak))] if clean.size else peak, :, k]
     mac = _mac(fdd.u, ref)
     best = np.argmax(mac, axis=1)
-    value = np.where(toned, s1, fdd.s[np.arange(s1.size), best])
-    inside = toned | ((mac[np.arange(s1.size), best] >= MAC_THRESHOLD)
-                      & (value >= s1[peak] * 10 ** (-BELL_FLOOR_DB / 10)))
+    value = np.where(toned, level, fdd.s[np.arange(level.size), best])
+    inside = toned | ((mac[np.arange(level.size), best] >= MAC_THRESHOLD)
+                      & (value >= level[peak] * 10 ** (-BELL_FLOOR_DB / 10)))
     first, last = peak, peak
     while first > 1 and inside[first - 1]:
         first -= 1
-    while last < s1.size - 2 and inside[last + 1]:
+    while last < level.size - 2 and inside[last + 1]:
         last += 1
     return first, last, _bridged(value[first:last + 1], toned[first:last + 1])
 
@@ -392,14 +434,21 @@ def _parabolic_extrema(x: np.ndarray, peaks: np.ndarray) -> np.ndarray:
     return heights
 
 
+def _fitted_extrema(amplitude: np.ndarray, low: float) -> np.ndarray:
+    """Indices of the extrema fitted: after the first ``SKIP_EXTREMA``, at most FIT_RANGE[0], up to the
+    first under ``low``."""
+    below = np.flatnonzero(amplitude < low)
+    end = int(below[0]) if below.size else amplitude.size
+    use = np.arange(1 + SKIP_EXTREMA, end)
+    return use[amplitude[use] <= FIT_RANGE[0]]
+
+
 def _decay(r: np.ndarray, rate_hz: float) -> tuple[float, float, int] | None:
     """(damped frequency Hz, damping ratio, extrema fitted) from the correlation; None if it does not decay."""
     crossings, amplitude = _crossings_and_extrema(r)
-    high, low = FIT_RANGE
-    below = np.flatnonzero(amplitude < low)
-    end = int(below[0]) if below.size else amplitude.size
-    use = np.arange(1, end)
-    use = use[amplitude[use] <= high]
+    use = _fitted_extrema(amplitude, FIT_RANGE[1])
+    if use.size < LONG_FIT_EXTREMA:
+        use = _fitted_extrema(amplitude, LONG_FIT_FLOOR)
     if use.size < MIN_EXTREMA:
         return None
     slope = np.polyfit(use, np.log(amplitude[use]), 1)[0]
@@ -407,7 +456,7 @@ def _decay(r: np.ndarray, rate_hz: float) -> tuple[float, float, int] | None:
     if delta <= 0:
         return None
     zeta = delta / math.sqrt(4 * math.pi ** 2 + delta ** 2)
-    zc = crossings[use[0] - 1:use[-1] + 1]
+    zc = crossings[:use[-1] + 1]
     if zc.size < 2:
         return None
     half_period = np.polyfit(np.arange(zc.size), zc, 1)[0] / rate_hz
@@ -420,19 +469,47 @@ def _shape(u: np.ndarray) -> tuple[complex, ...]:
     return tuple(complex(c) for c in v)
 
 
-def _efdd(fdd: _Fdd, s1: np.ndarray, toned: np.ndarray, peak: int, prominence_db: float,
+def _efdd(fdd: _Fdd, level: np.ndarray, toned: np.ndarray, peak: tuple[int, float], k: int,
           channels: tuple[str, ...]) -> IdentifiedMode | RejectedPeak:
-    width_hz = float(_half_power_width_bins(s1, peak) * fdd.resolution_hz)
+    """The mode of the peak (line, prominence dB) of ``level``, singular value k (tones bridged)."""
+    peak, prominence_db = peak
+    width_hz = float(_half_power_width_bins(level, peak) * fdd.resolution_hz)
     peak_hz = float(fdd.frequency_hz[peak])
     if width_hz < TONE_MAX_WIDTH_BINS * fdd.resolution_hz:
         return RejectedPeak(peak_hz, "tone", width_hz, prominence_db)
-    first, last, bell = _bell(fdd, s1, toned, peak)
+    first, last, bell = _bell(fdd, level, toned, peak, k)
     decay = _bell_decay(fdd, first, bell)
     if decay is None:
         return RejectedPeak(peak_hz, "no single-mode decay", width_hz, prominence_db)
     fn, zeta, fitted = decay
-    return IdentifiedMode(fn, zeta, peak_hz, channels, _shape(fdd.u1[peak]),
+    return IdentifiedMode(fn, zeta, peak_hz, channels, _shape(fdd.u[peak, :, k]),
                           (last - first + 1) * fdd.resolution_hz, width_hz, prominence_db, fitted)
+
+
+def _masked_mode(fdd: _Fdd, toned: np.ndarray, found: tuple[int, int, float],
+                 channels: tuple[str, ...]) -> IdentifiedMode | None:
+    """EFDD of a masked peak on the spectrum with the masking mode's shape (u1 at its peak) filtered out:
+    its peak within the s2 peak's half-power width, its natural frequency within the filtered peak's."""
+    line, masking, prominence_db = found
+    filtered = _projected(fdd, fdd.u1[masking])
+    level = _bridged(filtered.s1, toned)
+    reach = int(math.ceil(_half_power_width_bins(_bridged(fdd.s[:, 1], toned), line)))
+    peak = line - reach + int(np.argmax(level[line - reach:line + reach + 1]))
+    mode = _efdd(filtered, level, toned, (peak, prominence_db), 0, channels)
+    if not isinstance(mode, IdentifiedMode) or abs(mode.frequency_hz - mode.peak_frequency_hz) > mode.half_power_width_hz:
+        return None
+    return mode
+
+
+def _masked_modes(fdd: _Fdd, s1: np.ndarray, toned: np.ndarray, lines: tuple[int, int],
+                  first: Sequence[tuple[int, float]], channels: tuple[str, ...]) -> list[IdentifiedMode]:
+    """The modes masked in s1 (``_masked_peaks``, ``_masked_mode``), the most prominent first; a candidate
+    that fails, or lands within an s1 peak's half-power width (that mode again), is dropped unlisted (s2 is
+    mostly the noise floor)."""
+    found = [_masked_mode(fdd, toned, c, channels) for c in _masked_peaks(fdd, s1, toned, *lines, first)]
+    taken = [(fdd.frequency_hz[p], _half_power_width_bins(s1, p) * fdd.resolution_hz) for p, _ in first]
+    new = [m for m in found if m is not None and all(abs(m.frequency_hz - f) > w for f, w in taken)]
+    return sorted(new, key=lambda m: -m.prominence_db)
 
 
 # --- entry points ----------------------------------------------------------------------------------
@@ -455,11 +532,14 @@ def identify_modes(channels: Mapping[str, np.ndarray], sample_rate_hz: float,
     toned = _tone_lines(fdd.s1.size, [line for line, _ in tones])
     s1 = _bridged(fdd.s1, toned)
     names = tuple(channels)
-    found = [_efdd(fdd, s1, toned, p, prom, names) for p, prom in _mode_peaks(s1, lo, hi, max_modes)]
+    peaks = _mode_peaks(s1, lo, hi, max_modes)
+    found = [_efdd(fdd, s1, toned, p, 0, names) for p in peaks]
+    modes = [m for m in found if isinstance(m, IdentifiedMode)]
+    modes += _masked_modes(fdd, s1, toned, (lo, hi), peaks, names)[:max_modes - len(modes)]
     rejected = [t for _, t in tones] + [m for m in found if isinstance(m, RejectedPeak)]
     averages = 1 + (work.shape[1] - round(rate_hz / resolution_hz)) // (round(rate_hz / resolution_hz) // 2)
     return ModalIdentification(
-        tuple(m for m in found if isinstance(m, IdentifiedMode)),
+        tuple(sorted(modes, key=lambda m: m.frequency_hz)),
         tuple(sorted(rejected, key=lambda p: p.frequency_hz)),
         names, float(sample_rate_hz), rate_hz, record_s, fdd.resolution_hz, (low, high), int(averages), source)
 

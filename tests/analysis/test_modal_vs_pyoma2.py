@@ -18,12 +18,14 @@ Two kinds of record:
 Tolerances, from ten seeds of the synthetic record and four of the emulator's (seed 0 is the one tested):
 
 * frequency: synthetic, every estimate within 0.8 % of the truth (ours and pyOMA2's SSI 0.3 %, its EFDD 0.8 %);
-  emulator, ours within 0.6 % of the structure and 0.9 % of pyOMA2's SSI, its SSI within 0.5 %: 1 %. pyOMA2's
+  emulator, ours within 0.9 % of the structure and 1.1 % of pyOMA2's SSI (the 320 Hz mode, seed 1; seed 0 0.4 %),
+  its SSI within 0.5 %: 1 %. pyOMA2's
   EFDD on the emulator's records: within 4 % of the structure: 5 % for it;
 * mode shapes: MAC >= 0.9998 between ours, pyOMA2's FDD, its SSI and the truth (synthetic; the emulator's 18 and
   180 Hz modes >= 0.999): > 0.99;
 * damping: synthetic, ours -9 % .. +14 % of the truth, pyOMA2's SSI (covariance-driven, `cov_R`) -9 % .. +8 %,
-  ours against its SSI -13 % .. +8 %; emulator (18 and 180 Hz), ours against its SSI -8 % .. +9 %, its SSI against
+  ours against its SSI -13 % .. +8 %; emulator, ours against its SSI -10 % .. +7 % (18, 24 and 180 Hz) and
+  +10 % .. +15 % (320 Hz; +52 .. +60 % before the decay fit skipped the first extrema), its SSI against
   the structure -11 % .. +15 %: 20 % for each. pyOMA2's EFDD as shipped reads +69 % .. +101 % of the synthetic
   truth: its bell is the square root of the first singular value (`SD_svalsvec` returns sqrt(S)), whose inverse
   transform decays faster than the mode (about as exp(-zeta w t) / sqrt(t)), so the agreement with it is a strict
@@ -222,7 +224,7 @@ def test_synthetic_damping_agrees_with_pyoma2_efdd_on_the_first_singular_value(s
 
 @pytest.mark.xfail(strict=True, raises=AssertionError,
                    reason="pyOMA2 1.4.3's EFDD takes sqrt(s1) for the SDOF bell: seed 0 reads zeta 0.040 and 0.051 "
-                          "for 0.02 and 0.03 (ten seeds: +69 % .. +101 %); ours 0.0228 and 0.0288")
+                          "for 0.02 and 0.03 (ten seeds: +69 % .. +101 %); ours 0.0230 and 0.0289")
 def test_synthetic_damping_agrees_with_pyoma2_efdd_as_shipped(synthetic):
     ours, theirs, shipped = synthetic
     for k, (f_hz, zeta, _) in enumerate(SYNTHETIC_MODES):
@@ -237,7 +239,8 @@ EMULATOR_BAND_HZ = (3.0, 400.0)
 EMULATOR_POINT = OperatingPoint(radial_load_n=5000.0, speed_rpm=20.0, interference_um=30.0)
 BELL_FRACTION = 0.25         # pyOMA2's DF2 = 0.25 f: +-5 half-power half-widths at zeta 0.05
 STRUCTURE = default_structure()
-LOWER_MODES = {"cutterhead_frame_x", "cutter_seat_x"}   # the modes we identify below 300 Hz (18, 180 Hz)
+LOWER_MODES = {"cutterhead_frame_x", "cutter_seat_x"}   # the modes we identify in s1 below 300 Hz (18, 180 Hz)
+MASKED_MODE = "frame_lateral_y"   # 24 Hz: masked in s1 by the 18 Hz mode, found as a peak of s2
 
 
 @functools.lru_cache(maxsize=None)
@@ -295,8 +298,18 @@ def test_emulator_mode_shapes_agree_with_the_structure_and_with_pyoma2_below_300
 
 def test_emulator_mode_shapes_agree_with_pyoma2_fdd(emulator):
     ours, theirs = emulator
-    macs = _shape_macs(ours, theirs, {b.name for b in STRUCTURE.modes})
-    assert len(macs) == len(ours.modes) and all(fdd > MIN_MAC for *_, fdd in macs), macs
+    macs = _shape_macs(ours, theirs, {b.name for b in STRUCTURE.modes} - {MASKED_MODE})
+    assert len(macs) == len(ours.modes) - 1 and all(fdd > MIN_MAC for *_, fdd in macs), macs
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError,
+                   reason="the 24 Hz frame_lateral_y shape, read on the spectrum with the 18 Hz mode filtered out "
+                          "(two channels: orthogonal to the 18 Hz shape): MAC 0.856 with the structure's (0.2, 1.0), "
+                          "0.879 with pyOMA2's SSI; pyOMA2's FDD reads u1 at 24 Hz, the two modes mixed (MAC 0.25)")
+def test_emulator_mode_shape_of_the_masked_mode_agrees_with_the_structure(emulator):
+    ours, theirs = emulator
+    macs = _shape_macs(ours, theirs, {MASKED_MODE})
+    assert len(macs) == 1 and min(macs[0][1:3]) > MIN_MAC, macs
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError,
@@ -330,18 +343,12 @@ def test_emulator_damping_agrees_with_pyoma2_below_300_hz(emulator):
     assert _damping_disagreements(ours, theirs, LOWER_MODES) == []
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="the 320 Hz cutter_disc_y mode: ours zeta 0.0606, pyOMA2 SSI 0.039, pyOMA2 EFDD on s1 0.039, "
-                          "the structure 0.04 (four seeds: ours +52 .. +60 % over SSI)")
 def test_emulator_damping_of_the_disc_mode_agrees_with_pyoma2(emulator):
     ours, theirs = emulator
     assert "cutter_disc_y" in {STRUCTURE.modes[j].name for j, _ in _pairs(ours)}
     assert _damping_disagreements(ours, theirs, {"cutter_disc_y"}) == []
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="ours misses the 24 Hz frame_lateral_y mode (6 Hz above the 18 Hz one, both zeta 0.05); "
-                          "pyOMA2's SSI finds it at 23.96 Hz, zeta 0.050")
 def test_emulator_every_mode_pyoma2_ssi_finds_is_identified(emulator):
     ours, theirs = emulator
     assert sorted(j for j, _ in _pairs(ours)) == list(range(len(STRUCTURE.modes))), \
