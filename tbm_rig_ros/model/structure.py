@@ -80,7 +80,7 @@ NUMBER_FIELDS = {  # field -> (low, high)
     "disc_y": (-10.0, 10.0),
 }
 MODE_FIELDS = ("name", "role", "kind", "source", *NUMBER_FIELDS)
-OPTIONAL_MODE_FIELDS = ("stiffness_from",)
+OPTIONAL_MODE_FIELDS = ("stiffness_from", "plausible", "why")
 ROCK_CONTACT = "rock_contact"
 STIFFNESS_SOURCES = ("", ROCK_CONTACT)
 """Where a mode's stiffness comes from: '' its own natural frequency, or the rock contact's slope."""
@@ -213,6 +213,24 @@ def _number(where: str, name: str, raw: Any, default: Provenance) -> tuple[float
     return float(raw), prov
 
 
+def _ranges(where: str, raw: Mapping) -> dict[str, tuple[float, float]]:
+    """The mode's optional ``plausible`` ranges (field -> [low, high], the value inside), with its ``why``."""
+    given = raw.get("plausible", {})
+    if not isinstance(given, Mapping) or set(given) - set(NUMBER_FIELDS):
+        raise _fail(where, f"plausible must map some of {list(NUMBER_FIELDS)} to [low, high], got {given!r}")
+    if given and not str(raw.get("why", "")).strip():
+        raise _fail(where, "plausible ranges need a why: the reason for their bounds")
+    ranges = {}
+    for name, pair in given.items():
+        ok = isinstance(pair, (list, tuple)) and len(pair) == 2 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in pair)
+        value = raw[name]["value"] if isinstance(raw.get(name), Mapping) else raw.get(name)
+        if not ok or not pair[0] <= value <= pair[1]:
+            raise _fail(where, f"plausible {name}={pair!r} refused: allowed [low, high] around its value {value!r}")
+        ranges[name] = (float(pair[0]), float(pair[1]))
+    return ranges
+
+
 def _mode(where: str, raw: Any) -> RigMode:
     if not isinstance(raw, Mapping):
         raise _fail(where, f"a mode must be a mapping of {list(MODE_FIELDS)}, got {raw!r}")
@@ -234,6 +252,8 @@ def _mode(where: str, raw: Any) -> RigMode:
     values, provenance = {}, {}
     for name in NUMBER_FIELDS:
         values[name], provenance[name] = _number(where, name, raw[name], default)
+    for name, pair in _ranges(where, raw).items():
+        provenance[name] = dataclasses.replace(provenance[name], plausible=pair, why=str(raw["why"]).strip())
     return RigMode(str(raw["name"]), str(raw["role"]), provenance=provenance, stiffness_from=stiffness_from,
                    **values)
 
@@ -278,10 +298,14 @@ def dump_structure(structure: RigStructure, provenance: str | None = None) -> di
         for name in NUMBER_FIELDS:
             prov = m.provenance.get(name, first)
             value = float(getattr(m, name))
-            entry[name] = value if prov == first else {"value": value, "kind": prov.kind.value,
-                                                       "source": prov.source}
+            same = (prov.kind, prov.source) == (first.kind, first.source)
+            entry[name] = value if same else {"value": value, "kind": prov.kind.value, "source": prov.source}
         if m.stiffness_from:
             entry["stiffness_from"] = m.stiffness_from
+        ranged = {n: p for n, p in m.provenance.items() if p.plausible is not None}
+        if ranged:
+            entry["plausible"] = {n: list(p.plausible) for n, p in ranged.items()}   # type: ignore[arg-type]
+            entry["why"] = next(iter(ranged.values())).why
         modes.append(entry)
     return {"provenance": structure.provenance if provenance is None else provenance,
             "bearing_path_factor": float(structure.bearing_path_factor), "modes": modes}

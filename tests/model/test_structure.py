@@ -50,6 +50,12 @@ def test_a_number_may_carry_its_own_provenance():
     assert mode.provenance["modal_mass_kg"].kind is Kind.ASSUMED
 
 
+def test_a_mode_carries_its_plausible_ranges_and_why():
+    mode = load_structure_file(DEFAULT_STRUCTURE_FILE).mode("cutter_seat_x")
+    prov = mode.provenance["natural_frequency_hz"]
+    assert prov.plausible == (100.0, 300.0) and "100-300 Hz" in prov.why
+
+
 @pytest.mark.parametrize("edit, match", [
     (lambda r: r["modes"][0].update(natural_frequency_hz=-3.0), r"natural_frequency_hz=-3.0 refused: allowed 0.5-10000"),
     (lambda r: r["modes"][0].update(damping_ratio="low"), r"damping_ratio must be a number, got 'low'"),
@@ -61,6 +67,10 @@ def test_a_number_may_carry_its_own_provenance():
     (lambda r: r.update(bearing_path_factor=0.0), r"bearing_path_factor=0.0 refused"),
     (lambda r: r.update(modes=[]), r"'modes' must be a non-empty list"),
     (lambda r: r.update(extra=1), r"unknown top-level keys \['extra'\]"),
+    (lambda r: r["modes"][0].update(plausible={"damping_ratio": [0.2, 0.3]}, why="x"),
+     r"plausible damping_ratio=\[0.2, 0.3\] refused: allowed \[low, high\] around its value 0.05"),
+    (lambda r: r["modes"][0].update(plausible={"damping_ratio": [0.01, 0.1]}, why=""),
+     r"plausible ranges need a why"),
 ])
 def test_a_bad_file_is_refused_naming_the_value(tmp_path, edit, match):
     raw = _raw()

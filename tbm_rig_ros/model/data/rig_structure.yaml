@@ -27,6 +27,19 @@ modes:
     load_y: 0.1
     seat_x: 1.0
     disc_y: 0.2
+    plausible:
+      natural_frequency_hz: [8.0, 50.0]
+      damping_ratio: [0.02, 0.1]
+      modal_mass_kg: [300.0, 1200.0]
+      load_x: [0.5, 1.5]
+      load_y: [0.0, 0.2]
+      seat_x: [0.5, 1.5]
+      disc_y: [0.0, 0.4]
+    why: >-
+      the frequency is used only out of contact (in contact the rock's slope sets it, 9-37 Hz over 2-8
+      kN); a bolted frame with a hydraulic cylinder damps 2-10 %; the cutterhead and main shaft on the oil
+      column weigh half to twice the 600 kg guess; shapes and force shares from half to one and a half of
+      unit, couplings from none to twice
   - name: frame_lateral_y
     role: rig
     kind: assumed
@@ -40,6 +53,17 @@ modes:
     load_y: 1.0
     seat_x: 0.2
     disc_y: 1.0
+    plausible:
+      natural_frequency_hz: [10.0, 30.0]
+      damping_ratio: [0.02, 0.1]
+      modal_mass_kg: [250.0, 1000.0]
+      load_x: [0.0, 0.2]
+      load_y: [0.5, 1.5]
+      seat_x: [0.0, 0.4]
+      disc_y: [0.5, 1.5]
+    why: >-
+      the 10-30 Hz band of a rig frame's sway; 2-10 % damping of a bolted frame; half to twice the 500 kg
+      guess; shapes and force shares from half to one and a half of unit, couplings from none to twice
   - name: cutter_seat_x
     role: local
     kind: assumed
@@ -53,6 +77,17 @@ modes:
     load_y: 0.2
     seat_x: 1.0
     disc_y: 0.3
+    plausible:
+      natural_frequency_hz: [100.0, 300.0]
+      damping_ratio: [0.02, 0.1]
+      modal_mass_kg: [25.0, 100.0]
+      load_x: [0.5, 1.5]
+      load_y: [0.0, 0.4]
+      seat_x: [0.5, 1.5]
+      disc_y: [0.0, 0.6]
+    why: >-
+      a seat of this size, 100-300 Hz; 2-10 % damping of a bolted joint; half to twice the 50 kg guess;
+      shapes and force shares from half to one and a half of unit, couplings from none to twice
   - name: cutter_disc_y
     role: local
     kind: assumed
@@ -66,3 +101,14 @@ modes:
     load_y: 1.0
     seat_x: 0.2
     disc_y: 1.0
+    plausible:
+      natural_frequency_hz: [200.0, 500.0]
+      damping_ratio: [0.02, 0.08]
+      modal_mass_kg: [20.0, 80.0]
+      load_x: [0.0, 0.6]
+      load_y: [0.5, 1.5]
+      seat_x: [0.0, 0.4]
+      disc_y: [0.5, 1.5]
+    why: >-
+      a disc and ring of this size, 200-500 Hz; 2-8 % damping; half to twice the 40 kg guess; shapes and
+      force shares from half to one and a half of unit, couplings from none to twice
