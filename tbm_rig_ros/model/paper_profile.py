@@ -21,8 +21,11 @@ then predicts the other seven values of Figs 5/6.
 Heat. One heat factor cannot hit both roller values: the rock's rolling work grows like F^2.5 (CSM
 rolling coefficient ~F^1.5), so the physical heat is tiny at 2000 N and the paper's roller rises (17.2
 and 33.0 K above 22 C) need a second named number, a load-independent drag torque at the rollers
-(11.6 N m, 24 W at 20 rpm). The scale comes out about 1.9: the physical load-dependent heat gives only
-about half of the paper's +15.87 K from 2000 to 8000 N.
+(12.3 N m, 26 W at 20 rpm). The scale comes out about 1.9: the physical load-dependent heat gives only
+about half of the paper's +15.87 K from 2000 to 8000 N. That torque is more than ten times any SKF-based
+estimate of a load-independent drag for this bearing (grease churning and cage: below 1 N m, the
+physical profile's plausible range of ``heat.load_independent_torque_n_m``): a fitted stand-in for heat
+the paper's model has and ours does not, not a physical drag.
 
 Displacement. One displacement factor cannot reproduce Fig. 11 (proof in ``thermal_displacement``: the
 shaft is heated through the cone, so with one common length the fit would loosen). Each part gets an
@@ -66,16 +69,17 @@ __all__ = [
 STIFFNESS_FACTOR_PAPER = 3.7856219669095013
 """Multiplies the reported per-contact stiffness k = dQ/d delta (the Figs 5/6 quantities) and nothing else."""
 
-# Refitted (issue 26, part 7): the 6.5-inch disc raises the CSM rock heat (RC 0.043 at 5 kN, was 0.028)
-# and the disc ring now follows the cutter radius. Before: 2.0288686187612703, 11.000079981193455,
+# Refitted (issue 26): the 6.5-inch disc raises the CSM rock heat (RC 0.043 at 5 kN, was 0.028), the disc
+# ring follows the cutter radius, and the friction takes the pair's own axial load (tan 13.5 deg, not the
+# cup's sin 16 deg: less sliding heat, so more torque). Before: 2.0288686187612703, 11.000079981193455,
 # 0.09511778140544068, 0.06185885548894332.
-HEAT_SCALE_PAPER = 1.8635627381269957
+HEAT_SCALE_PAPER = 1.86333443978087
 """Multiplies the physical heat sources."""
-LOAD_INDEPENDENT_TORQUE_PAPER_N_M = 11.551564904107785
+LOAD_INDEPENDENT_TORQUE_PAPER_N_M = 12.315723697943353
 """Load-independent drag torque (N m), its heat at the rollers."""
-SHAFT_LEVER_PAPER_M = 0.09519967674405047
+SHAFT_LEVER_PAPER_M = 0.09519617704609831
 """Effective length of the shaft's thermal displacement (m)."""
-CONE_LEVER_PAPER_M = 0.0619131819539357
+CONE_LEVER_PAPER_M = 0.061910856756437795
 """Effective length of the cone's thermal displacement (m)."""
 REFERENCE_TEMPERATURE_PAPER_C = 22.0
 """Reference temperature of the fit and ambient of the profile's curves (°C); not fitted."""
