@@ -343,6 +343,10 @@ def test_emulator_damping_agrees_with_pyoma2_below_300_hz(emulator):
     assert _damping_disagreements(ours, theirs, LOWER_MODES) == []
 
 
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "on this record (the cutterhead mode on the rock contact at 14.6 Hz, issue 26) pyOMA2's SSI reads the 320 Hz "
+    "mode's damping as 0.0106, a quarter of the structure's 0.04; ours 0.0432 and pyOMA2's EFDD on the singular "
+    "value 0.0388 agree with it: the reference, not ours, is off"))
 def test_emulator_damping_of_the_disc_mode_agrees_with_pyoma2(emulator):
     ours, theirs = emulator
     assert "cutter_disc_y" in {STRUCTURE.modes[j].name for j, _ in _pairs(ours)}

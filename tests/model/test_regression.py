@@ -20,30 +20,33 @@ REL = 1e-6
 # rolling work, the thermal hub node carries the ring of that disc (2.98 kg, was 3.0), the path's phases
 # come from the geometry seed and the cutterhead mode follows the rock slope. Before at 5000 N: heat
 # 16.59 W, roller 24.73 C, seat X RMS 1.142 m/s2; after: see below.
+# Re-pinned for issue 26 (deliberate): the friction takes the pair's own axial load (tan 13.5 deg of the radial
+# share, not sin 16 deg of the cup loads). At 5000 N: heat 17.469 -> 16.850 W, roller 24.936 -> 24.690 C,
+# body 24.732 -> 24.602 C; the vibration statistics did not move.
 PINNED = {
     2000.0: {
-        "thermal_fit_change_um": -0.02566374374, "fit_pressure_mpa": 32.74875248, "hoop_stress_mpa": 162.0733122,
-        "clearance_um": -13.80568145, "inner_contact_stiffness_n_per_m": 438647191.7,
-        "outer_contact_stiffness_n_per_m": 439567775.7, "radial_stiffness_n_per_m": 2055305476,
-        "loaded_rollers": 20, "heat_w": 7.410437311, "roller_temperature_c": 22.52893924,
-        "cone_temperature_c": 22.56502939, "cup_temperature_c": 21.81308932,
-        "shaft_temperature_c": 22.49064172, "body_temperature_c": 21.71953833,
+        "thermal_fit_change_um": -0.02156625818, "fit_pressure_mpa": 32.75352795, "hoop_stress_mpa": 162.096946,
+        "clearance_um": -13.74733113, "inner_contact_stiffness_n_per_m": 438453808,
+        "outer_contact_stiffness_n_per_m": 439373986.1, "radial_stiffness_n_per_m": 2054324060,
+        "loaded_rollers": 20, "heat_w": 6.763270333, "roller_temperature_c": 22.27167202,
+        "cone_temperature_c": 22.30234893, "cup_temperature_c": 21.6630255,
+        "shaft_temperature_c": 22.23983804, "body_temperature_c": 21.58348442,
     },
     5000.0: {
-        "thermal_fit_change_um": -0.05155841419, "fit_pressure_mpa": 32.71857318, "hoop_stress_mpa": 161.9239551,
-        "clearance_um": -13.25484238, "inner_contact_stiffness_n_per_m": 441601575.6,
-        "outer_contact_stiffness_n_per_m": 442528360.0, "radial_stiffness_n_per_m": 2043791270,
-        "loaded_rollers": 20, "heat_w": 17.46904989, "roller_temperature_c": 24.93626649,
-        "cone_temperature_c": 24.42077421, "cup_temperature_c": 24.75497848,
-        "shaft_temperature_c": 24.27132953, "body_temperature_c": 24.73201323,
+        "thermal_fit_change_um": -0.04763888091, "fit_pressure_mpa": 32.72314126, "hoop_stress_mpa": 161.9465625,
+        "clearance_um": -13.19903042, "inner_contact_stiffness_n_per_m": 441429911.7,
+        "outer_contact_stiffness_n_per_m": 442356335.7, "radial_stiffness_n_per_m": 2042805035,
+        "loaded_rollers": 20, "heat_w": 16.84995234, "roller_temperature_c": 24.69014601,
+        "cone_temperature_c": 24.16950066, "cup_temperature_c": 24.61141713,
+        "shaft_temperature_c": 24.03141695, "body_temperature_c": 24.60185482,
     },
     8000.0: {
-        "thermal_fit_change_um": -0.1138579344, "fit_pressure_mpa": 32.64596536, "hoop_stress_mpa": 161.5646196,
-        "clearance_um": -11.83192232, "inner_contact_stiffness_n_per_m": 441904648.8,
-        "outer_contact_stiffness_n_per_m": 442832069.2, "radial_stiffness_n_per_m": 2011957792,
-        "loaded_rollers": 20, "heat_w": 42.30305591, "roller_temperature_c": 30.8116276,
-        "cone_temperature_c": 28.90626969, "cup_temperature_c": 32.04469418,
-        "shaft_temperature_c": 28.57624669, "body_temperature_c": 32.20838984,
+        "thermal_fit_change_um": -0.1103931059, "fit_pressure_mpa": 32.65000349, "hoop_stress_mpa": 161.5846043,
+        "clearance_um": -11.78259916, "inner_contact_stiffness_n_per_m": 441757998.9,
+        "outer_contact_stiffness_n_per_m": 442685111.5, "radial_stiffness_n_per_m": 2010944879,
+        "loaded_rollers": 20, "heat_w": 41.75565734, "roller_temperature_c": 30.59397207,
+        "cone_temperature_c": 28.68414235, "cup_temperature_c": 31.9177383,
+        "shaft_temperature_c": 28.36416234, "body_temperature_c": 32.09328692,
     },
 }
 
@@ -51,14 +54,14 @@ PINNED = {
 # (an 18 Hz cutterhead/frame mode the chipping drives), Y driven by the rolling force, the path's runout
 # and rock-path blocked forces, and the varying compliance from the load distribution's ripple.
 PINNED_EXTRA = {
-    2000.0: {"hub_temperature_c": 21.71953833, "roller_time_to_95_percent_s": 1362.697636,
-             "body_time_to_95_percent_s": 1581.203265, "seat_x_rms_mps2": 0.237959161,
-             "seat_x_peak_mps2": 1.438299794, "disc_y_rms_mps2": 0.1032328129, "disc_y_peak_mps2": 0.5907576206},
-    5000.0: {"hub_temperature_c": 24.73201323, "roller_time_to_95_percent_s": 1478.098535,
-             "body_time_to_95_percent_s": 1522.250095, "seat_x_rms_mps2": 1.147618299,
+    2000.0: {"hub_temperature_c": 21.58348442, "roller_time_to_95_percent_s": 1371.655458,
+             "body_time_to_95_percent_s": 1577.545261, "seat_x_rms_mps2": 0.237959161,
+             "seat_x_peak_mps2": 1.438299795, "disc_y_rms_mps2": 0.1032328129, "disc_y_peak_mps2": 0.5907576209},
+    5000.0: {"hub_temperature_c": 24.60185482, "roller_time_to_95_percent_s": 1486.781024,
+             "body_time_to_95_percent_s": 1519.126054, "seat_x_rms_mps2": 1.147618299,
              "seat_x_peak_mps2": 4.895711298, "disc_y_rms_mps2": 0.3391840575, "disc_y_peak_mps2": 1.691369431},
-    8000.0: {"hub_temperature_c": 32.20838984, "roller_time_to_95_percent_s": 1537.770241,
-             "body_time_to_95_percent_s": 1498.779194, "seat_x_rms_mps2": 2.535470969,
+    8000.0: {"hub_temperature_c": 32.09328692, "roller_time_to_95_percent_s": 1541.959365,
+             "body_time_to_95_percent_s": 1497.452038, "seat_x_rms_mps2": 2.535470969,
              "seat_x_peak_mps2": 9.336754017, "disc_y_rms_mps2": 0.677647202, "disc_y_peak_mps2": 3.52373442},
 }
 

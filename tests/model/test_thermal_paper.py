@@ -28,8 +28,9 @@ from tbm_rig_ros.paper.published import PAPER_MAX_ERROR_PCT, PAPER_THERMAL
 ROLLER_TOLERANCE_C = 1.0            # issue acceptance: roller 39.16 / 55.03 C within 1 C
 FIT_CHANGE_TOLERANCE_UM = 0.3       # issue acceptance: fit change 4.45 / 8.61 um within 0.3 um
 INCREASE_TOLERANCE_UM = 0.05        # shaft / cone increases are fitted: they must stay hit
-FIT_EFFECT_K = {"physical": 0.620, "paper": 0.960}   # the fit's effect on max |cup - probe|, measured
-#   (issue 26 part 7, the 6.5-inch disc's heat and the refitted paper profile: was 0.643 / 1.179)
+FIT_EFFECT_K = {"physical": 0.510, "paper": 0.587}   # the fit's effect on max |cup - probe|, measured
+#   (issue 26: the 6.5-inch disc's heat, the friction's axial load the pair's own, the refitted paper
+#   profile: was 0.643 / 1.179, then 0.620 / 0.960 with the disc alone)
 FIT_EFFECT_REL = 0.02               # the steady solves are deterministic: 2 % lets solver tolerances move,
 #                                     while 0.02 K more or less on one max |cup - probe| (3 % of 0.64 K) fails
 FACTOR_REL = 1e-9                   # stored constants == fit functions
@@ -94,10 +95,11 @@ def test_displacement_increase_2000_to_8000_n(paper_displacements, field, paper_
 
 _SLOW = pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
     "the conductances were chosen (Fig. 9) with the rock heat at the rollers; it now enters at the hub, "
-    "a slow node, and the rollers need 24.1-25.7 min from 4 kN (physical) / at 8 kN (paper profile)"))
+    "a slow node, and the physical rollers need 24.1-25.7 min from 4 kN (the paper profile's 8 kN, 24.1 min "
+    "before issue 26's friction fix, is now 23.99 min: inside)"))
 _STEADY_CASES = [pytest.param(profile, load, marks=_SLOW) if (profile, load) in
-                 {("physical", 4000.0), ("physical", 5000.0), ("physical", 6000.0), ("physical", 7000.0), ("physical", 8000.0),
-                  ("paper", 8000.0)} else (profile, load)
+                 {("physical", 4000.0), ("physical", 5000.0), ("physical", 6000.0), ("physical", 7000.0),
+                  ("physical", 8000.0)} else (profile, load)
                  for profile in ("physical", "paper") for load in FIG10_LOADS_N]
 
 
@@ -240,8 +242,8 @@ def test_the_fit_brings_the_bearing_closer_to_the_probe(paper_temperatures, prof
 
 
 @pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "the fit's effect on max |cup - probe| is 0.64 K (physical) / 1.18 K (paper profile), 23 % below / 42 % "
-    "above the paper's 0.83 K: outside the paper's own 7.08 % max error"))
+    "the fit's effect on max |cup - probe| is 0.51 K (physical) / 0.59 K (paper profile), 39 % / 29 % below "
+    "the paper's 0.83 K: outside the paper's own 7.08 % max error"))
 @pytest.mark.parametrize("profile", ["physical", "paper"])
 def test_the_fit_brings_the_bearing_closer_to_the_probe_by_the_papers_margin(paper_temperatures, profile):
     paper = PAPER.max_probe_difference_without_fit_c - PAPER.max_probe_difference_c
