@@ -27,6 +27,10 @@ def register(sub) -> argparse.ArgumentParser:
     ana.add_argument("--model-seeds", type=int, default=8,
                      help="paper report: chipping seeds of the model's own Fig. 12/13 section (0 leaves it out; "
                           "default 8, about 20 s on two cores)")
+    ana.add_argument("--sensitivity-samples", type=int, default=32,
+                     help="paper report: Sobol' base samples of the model's sensitivity over the assumed ranges "
+                          "(the claims over the ranges and the Assumptions section; a power of 2, default 32: "
+                          "1-3 minutes on two cores the first time, then cached; 0 leaves it out)")
     ana.add_argument("--memory-mb", type=int, default=1024,
                      help="resident memory the analysis may use, MiB (default 1024; 256-1048576): bounds the "
                           "chunks signals are read and filtered in, whatever the bag's length; the paper report "
@@ -48,20 +52,24 @@ def run(args) -> int:
                              "each bag's own model_profile")
         if args.model_seeds == 1 or args.model_seeds < 0:
             raise UsageError(f"--model-seeds {args.model_seeds} refused: 0 (leave the section out) or >= 2")
-        return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds, budget)
+        return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds, budget,
+                            args.sensitivity_samples)
     return single_bag(args.bag[0], args.out, args.profile_file, args.rig, budget)
 
 
-def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None) -> int:
+def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None, sensitivity_samples: int = 32) -> int:
     """Build the paper report from ``bags`` into ``out``; print its rows with a published number.
     ``model_seeds``: chipping seeds of the model-dynamics section (0: none). ``budget``: the
-    ``MemoryBudget`` of ``--memory-mb`` (default 1024 MiB); several bags are read on both cores."""
+    ``MemoryBudget`` of ``--memory-mb`` (default 1024 MiB); several bags are read on both cores.
+    ``sensitivity_samples``: Sobol' base samples of the sensitivity over the assumed ranges (0: none)."""
     from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET
     from tbm_rig_ros.paper.report import ModelDynamicsOptions, build_paper_report
     from tbm_rig_ros.paper.rows import rows_text
     options = ModelDynamicsOptions(seeds=tuple(range(model_seeds))) if model_seeds else None
-    report = build_paper_report(bags, out, progress=lambda m: print(f"[analyse] {m}", flush=True),
-                                model_dynamics=options, budget=budget or DEFAULT_BUDGET)
+    say = lambda m: print(f"[analyse] {m}", flush=True)  # noqa: E731
+    bands = _sensitivity(sensitivity_samples, say)
+    report = build_paper_report(bags, out, progress=say, model_dynamics=options, budget=budget or DEFAULT_BUDGET,
+                                sensitivity=bands)
     with_paper = [r for r in report.rows if r.paper is not None]
     print(f"[analyse] {len(with_paper)} of {len(report.rows)} comparison rows carry a published number "
           f"(all rows: {out / 'tables' / 'comparison.csv'}):")
@@ -70,6 +78,21 @@ def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None)
         print(f"[analyse] {line}")
     print(f"[analyse] wrote {len(report.paths)} files; report: {out / 'report.html'}")
     return 0
+
+
+def _sensitivity(samples: int, say):
+    """The physical profile's sensitivity over the assumed ranges (cached), or None for 0 samples."""
+    if samples == 0:
+        return None
+    from tbm_rig_ros.paper.errors import PaperError
+    from tbm_rig_ros.paper.sensitivity import Design, sensitivity
+    try:
+        design = Design(sobol_n=samples)
+    except PaperError as exc:
+        raise UsageError(f"--sensitivity-samples {samples} refused: {exc} (or 0 to leave it out)") from None
+    result = sensitivity("physical", design, progress=say)
+    say(f"sensitivity over the assumed ranges: {'cached' if result.cached else f'{result.seconds:.0f} s'}")
+    return result
 
 
 def single_bag(bag: Path, out: Path | None, profile_file: Path | None = None, rig: str | None = None,

@@ -24,9 +24,11 @@ force (~0.36 Fr, ISO 281's 0.5 Fr / Y); an interference that turns the clearance
 loads every roller and Fa grows with it (SKF: Fa is the total axial load, preload included). H =
 omega M (M in N m).
 
-For the 32006X at 20 rpm (nu n = 1200): M_rr ~ 0.03 N m, M_sl ~ 0.2-0.6 N m per bearing (mu_sl ~ 0.15,
-boundary-lubricated at this speed), so the bearing friction is ~0.6-3 W for the pair: small beside
-the rock's rolling work at high load, and the part that depends on the fit.
+For the 32006X at 20 rpm (nu n = 1200), with the rig's 30 um fit (a ~6 kN axial preload, issue 26's
+numbers): M_rr ~ 0.04 N m, M_sl ~ 0.8 N m per bearing (mu_sl ~ 0.15, boundary-lubricated at this speed),
+so the bearing friction is ~3.6 W for the pair at 2-8 kN; the rock's rolling work brings 1.1 / 11 / 36 W
+at 2 / 5 / 8 kN and the seal 2.1 W (6.8 / 16.8 / 41.8 W in all). The friction is the part that depends
+on the fit: without it (0 um) the pair runs with clearance and M_sl falls to ~0.2 N m.
 
 Rock rolling work: P = RC Fn v, v = omega R_mount, with RC = Froll / Fn from the project's CSM
 (``csm``: 0.011 / 0.043 / 0.087 at 2 / 5 / 8 kN under the 6.5-inch disc, so P ~ Fn^2.5); the share ``rock_heat_fraction``
@@ -83,8 +85,11 @@ class HeatParameters:
     rock: RockParameters = param_factory(
         RockParameters, Kind.ASSUMED, "CSM rock of model.csm; cutter radius = RigParameters.cutter_radius_m")
     rock_heat_fraction: float = param(
-        0.3, Kind.CHOSEN_TO_MATCH, "share of the rolling work entering the cutter; with the former fixed RC 0.08 "
-        "it made the physical roller rise equal the paper's +15.87 K (Fig. 10, heat scale 0.9993); kept")
+        0.3, Kind.CHOSEN_TO_MATCH, "share of the rolling work entering the cutter; chosen with the former fixed "
+        "RC 0.08 so that the physical roller rise equalled the paper's +15.87 K (Fig. 10); with the CSM's rolling "
+        "coefficient it no longer matches Fig. 10 (physical rise 8.3 K, 2-8 kN): kept, and varied over its range",
+        plausible=(0.1, 0.5), why="10-50 % of the rolling work into the cutter: the rest goes into the rock and the "
+        "chips (no measurement for a disc this size)")
     seal_drag_torque_n_m: float = param(1.0, Kind.ASSUMED, "floating seal drag of the cutter (whole cutter)",
         plausible=(0.3, 3.0), why='floating (duo-cone) seal drag of small disc cutters, 0.3-3 N m')
     heat_scale: float = param(1.0, Kind.CHOICE, "1 = the physical sources unscaled; the paper profile fits it "

@@ -45,8 +45,9 @@ class AssumedInput:
         return 1.0 if self.scale else float(self.default)
 
 
-def assumed_inputs(params: Any, kinds: tuple[Kind, ...] = (Kind.ASSUMED,)) -> list[AssumedInput]:
-    """The inputs of ``params`` with a plausible range (of ``kinds``), derived and inert ones left out.
+def assumed_inputs(params: Any, kinds: tuple[Kind, ...] = (Kind.ASSUMED, Kind.CHOSEN_TO_MATCH)) -> list[AssumedInput]:
+    """The inputs of ``params`` with a plausible range (of ``kinds``: assumed, and a chosen-to-match one
+    that states a range, such as ``heat.rock_heat_fraction``), derived and inert ones left out.
 
     Raises ModelInputError if a default lies outside its own range.
     """

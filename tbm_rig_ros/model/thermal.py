@@ -12,9 +12,12 @@ with a weak hub -> body bridge through the seal and grease; the cage hangs betwe
 between the rollers and the rings (paper: roller > cage > cone > cup). Capacities come from masses
 (bearing parts from the geometry, the rest estimated below); conductances are physical estimates,
 chosen within their plausible ranges so the slowest time constant is about 8.5 minutes: from cold,
-the rollers reach 95 % of their rise in 20.7-21.1 min and the body in about 24.7 min (paper:
+the rollers reached 95 % of their rise in 20.7-21.1 min and the body in about 24.7 min (paper:
 rising until 20 min, steady by 24 min). The conductances were placed in their ranges by looking at
 that result, so they are chosen-to-match Fig. 9 and the time to steady state is not a prediction.
+(That was with the rock heat at the rollers; since it enters at the hub, a slower node, and with issue
+26's disc and friction, the physical rollers need 22.9 / 24.8 / 25.7 min at 2 / 5 / 8 kN and the probe
+26.3 / 25.3 / 25.0 min: tests/model/test_thermal_paper.py keeps the overshoot visible.)
 """
 
 from __future__ import annotations

@@ -53,6 +53,7 @@ from tbm_rig_ros.paper.plots import Figure
 from tbm_rig_ros.paper.published import PAPER_THERMAL
 from tbm_rig_ros.paper.report_files import write_report
 from tbm_rig_ros.paper.rows import PaperRow
+from tbm_rig_ros.paper.sensitivity import SensitivityResult
 
 Progress = Callable[[str], None]
 
@@ -129,6 +130,8 @@ class PaperReport:
     findings: tuple[str, ...] = ()
     order_bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES
     paths: tuple[Path, ...] = ()
+    sensitivity: SensitivityResult | None = None
+    """The headline quantities over the assumed ranges (``paper.sensitivity``), if it was computed."""
 
 
 def _load(path: Path) -> tuple[RecordedRun, str, tuple[Hold, ...]]:
@@ -234,12 +237,15 @@ def _roles(run: RecordedRun, holds: tuple[Hold, ...]) -> tuple[str, ...]:
 def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress | None = None,
                        order_bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES,
                        model_dynamics: ModelDynamicsOptions | None = None,
-                       budget: MemoryBudget = DEFAULT_BUDGET) -> PaperReport:
+                       budget: MemoryBudget = DEFAULT_BUDGET,
+                       sensitivity: SensitivityResult | None = None) -> PaperReport:
     """Analyse `bags`, write out_dir/report.html, out_dir/tables/*.csv, out_dir/figures/*.png.
     ``model_dynamics``: also the model's own Fig. 12/13 analysis at the paper's cases (with the
     default options 8 chipping seeds of 20 s per interference: about 20 s on two cores) when a bag
     has accelerometers; None leaves it out. ``budget``: the resident memory the hold signals and
-    replays may use, whatever the bags' lengths (shared by the worker processes)."""
+    replays may use, whatever the bags' lengths (shared by the worker processes). ``sensitivity``:
+    the model's headline quantities over the assumed ranges (``paper.sensitivity``): the claims table
+    then says whether each verdict holds across them, and a section shows the bands."""
     say = progress or (lambda _msg: None)
     if not bags:
         raise AnalysisError("no bag given")
@@ -256,7 +262,8 @@ def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress |
     if model_dynamics is not None and any(b.run.accel for b in summaries):
         parts.append(_model_dynamics(next(b for b in summaries if b.run.accel), model_dynamics, say))
     whole = joined(parts)
-    report = PaperReport(summaries, whole.rows, whole.figures, whole.not_compared, whole.findings, bases)
+    report = PaperReport(summaries, whole.rows, whole.figures, whole.not_compared, whole.findings, bases,
+                         sensitivity=sensitivity)
     return dataclasses.replace(report, paths=tuple(write_report(report, Path(out_dir))))
 
 

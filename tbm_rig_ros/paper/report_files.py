@@ -17,6 +17,7 @@ from tbm_rig_ros.paper.published import (PAPER_FIG17_3X_EXPERIMENT_MPS2, PAPER_F
                                          PAPER_FIG17_3X_WITHOUT_MPS2, PAPER_MAX_ERROR_PCT)
 from tbm_rig_ros.paper.rows import COLUMNS, row_values, write_rows_csv
 import tbm_rig_ros.paper.verdicts as verdicts_module
+from tbm_rig_ros.paper.band_verdicts import BandVerdict, band_verdicts
 from tbm_rig_ros.paper.verdicts import CLAIMS, OUTCOMES, TOLERANCE_PCT, ClaimVerdict, judge_claims
 
 CSS = """body{font-family:sans-serif;margin:2em;max-width:1400px}table{border-collapse:collapse;font-size:12px}
@@ -36,18 +37,33 @@ def write_report(report, out_dir: Path) -> list[Path]:
     tables.mkdir(parents=True, exist_ok=True)
     figures.mkdir(parents=True, exist_ok=True)
     verdicts = judge_claims(report.rows)
+    bands = {} if report.sensitivity is None else band_verdicts(report.sensitivity)
     paths = [write_rows_csv(report.rows, tables / "comparison.csv"), _holds_csv(report, tables / "holds.csv"),
-             _topics_csv(report, tables / "topics.csv"), _claims_csv(verdicts, tables / "claims.csv")]
+             _topics_csv(report, tables / "topics.csv"), _claims_csv(verdicts, bands, tables / "claims.csv")]
+    if report.sensitivity is not None:
+        paths.append(_bands_csv(report.sensitivity, tables / "sensitivity.csv"))
     pngs = [draw(f, figures) for f in report.figures]
     page = out_dir / "report.html"
-    page.write_text(_html(report, pngs, verdicts), encoding="utf-8")
+    page.write_text(_html(report, pngs, verdicts, bands), encoding="utf-8")
     return paths + pngs + [page]
 
 
-def _claims_csv(verdicts: list[ClaimVerdict], path: Path) -> Path:
-    return write_csv(path, ["claim", "section", "paper", "emulator_shows", "verdict", "reason", "rule"],
+def _band_cells(bands: dict[str, BandVerdict], key: str) -> tuple[str, str]:
+    band = bands.get(key)
+    return ("not computed", "") if band is None else (band.outcome, band.text)
+
+
+def _claims_csv(verdicts: list[ClaimVerdict], bands: dict[str, BandVerdict], path: Path) -> Path:
+    return write_csv(path, ["claim", "section", "paper", "emulator_shows", "verdict", "reason", "rule",
+                            "over_the_ranges", "over_the_ranges_why"],
                      [[v.claim.key, v.claim.section, v.claim.text, v.verdict.shows, v.verdict.outcome,
-                       v.verdict.reason, v.claim.rule] for v in verdicts])
+                       v.verdict.reason, v.claim.rule, *_band_cells(bands, v.claim.key)] for v in verdicts])
+
+
+def _bands_csv(result, path: Path) -> Path:
+    return write_csv(path, ["quantity", "unit", "method", "default", "low", "high", "p05", "p95", "dominant"],
+                     [[q.name, q.unit, q.method, q.default, q.low, q.high, q.p05, q.p95, " ".join(q.dominant)]
+                      for q in result.quantities])
 
 
 def anchor(section: str) -> str:
@@ -123,17 +139,40 @@ def _png(path: Path) -> str:
     return f'<img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
 
 
-def _claims(verdicts: list[ClaimVerdict]) -> str:
+def _claims(verdicts: list[ClaimVerdict], bands: dict[str, BandVerdict]) -> str:
     titles = dict(SECTIONS)
-    head = "<tr><th>the paper's claim</th><th>the emulator shows</th><th>verdict</th><th>reason</th><th>details</th></tr>"
+    head = ("<tr><th>the paper's claim</th><th>the emulator shows</th><th>verdict</th><th>reason</th>"
+            "<th>over the assumed ranges</th><th>details</th></tr>")
     body = "".join(
         f"<tr id='claim-{v.claim.key}'><td>{html.escape(v.claim.text)}</td><td>{html.escape(v.verdict.shows)}</td>"
         f"<td class='v {'-'.join(v.verdict.outcome.split())}'>{html.escape(v.verdict.outcome)}</td>"
-        f"<td>{html.escape(v.verdict.reason)}</td><td><a href='#{anchor(v.claim.section)}'>"
+        f"<td>{html.escape(v.verdict.reason)}</td>{_band_td(bands, v.claim.key)}<td><a href='#{anchor(v.claim.section)}'>"
         f"{html.escape(titles.get(v.claim.section, v.claim.section))}</a></td></tr>" for v in verdicts)
     counts = ", ".join(f"{sum(v.verdict.outcome == o for v in verdicts)} {o}" for o in OUTCOMES)
     return (f"<h2 id='claims-title'>The paper's claims: {counts}</h2>"
             f"<table id='claims' class='claims'>{head}{body}</table>")
+
+
+def _band_td(bands: dict[str, BandVerdict], key: str) -> str:
+    outcome, text = _band_cells(bands, key)
+    return f"<td title='{html.escape(text)}'><b>{html.escape(outcome)}</b><br>{html.escape(text)}</td>"
+
+
+def _assumptions(report) -> str:
+    result = report.sensitivity
+    if result is None:
+        return ("<section id='sec-assumptions'><h2>Assumptions</h2><p>not computed: the verdicts above are for "
+                "one parameter set (tbm-rig model --sensitivity shows them over the assumed ranges)</p></section>")
+    how = "a cached result" if result.cached else f"computed in {result.seconds:.0f} s"
+    rows = [[q.name, q.unit, q.default, f"{fmt(q.low)} – {fmt(q.high)}", f"{fmt(q.p05)} – {fmt(q.p95)}",
+             ", ".join(q.dominant) or "none moves it", q.text] for q in result.quantities]
+    return (f"<section id='sec-assumptions'><h2>Assumptions: the headline quantities over the assumed ranges "
+            f"({html.escape(result.profile)} profile)</h2><p class=note>Every assumed input varied uniformly over "
+            f"its plausible range (tbm-rig model --provenance lists them): Sobol' indices (SALib) for the steady "
+            f"and linear quantities, Morris screening for the vibration; {how}. The band is the samples' range, "
+            "the dominant inputs those with the largest total index (Sobol') or mu* (Morris).</p>"
+            + _table(["quantity", "unit", "default", "band", "5–95 %", "dominant inputs", "what"], rows)
+            + "</section>")
 
 
 def _rules() -> str:
@@ -149,10 +188,10 @@ def _section(key: str, title: str, rows, imgs: str) -> str:
     return f"<section id='{anchor(key)}'><h2>{html.escape(title)}</h2>{inner}</section>"
 
 
-def _html(report, pngs: list[Path], verdicts: list[ClaimVerdict]) -> str:
+def _html(report, pngs: list[Path], verdicts: list[ClaimVerdict], bands: dict[str, BandVerdict]) -> str:
     parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>TBM rig vs paper</title>"
              f"<style>{CSS}</style></head><body><h1>TBM cutter-bearing rig: measurement, model and the paper side by "
-             "side</h1>", _claims(verdicts), _rules(),
+             "side</h1>", _claims(verdicts, bands), _rules(), _assumptions(report),
              f"<details><summary>Overview: {len(report.bags)} bag(s), "
              f"{sum(len(b.holds) for b in report.bags)} holds</summary>{_overview(report)}</details>",
              f"<details><summary>How to read the detail tables</summary>{_method(report)}</details>"]

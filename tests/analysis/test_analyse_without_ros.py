@@ -38,6 +38,7 @@ def test_analyse_runs_with_every_ros_module_blocked(tmp_path):
 def test_paper_report_runs_with_every_ros_module_blocked(tmp_path):
     # two chipping seeds: the model-dynamics section's code runs without ROS as with eight
     result = subprocess.run([sys.executable, "-c", BLOCK_ROS, str(SAMPLE_BAG), "--report", "--model-seeds", "2",
+                             "--sensitivity-samples", "0",
                              "--out", str(tmp_path)], capture_output=True, text=True, timeout=180)
     assert result.returncode == 0, result.stderr
     assert "ROS modules loaded: []" in result.stdout
