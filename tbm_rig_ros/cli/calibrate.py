@@ -1,4 +1,4 @@
-"""`tbm-rig calibrate {thermal,modal}`: fit the model to recorded bags (no ROS needed).
+"""`tbm-rig calibrate {thermal,modal,clearance}`: fit the model to recorded bags or measurements (no ROS needed).
 
 `tbm-rig calibrate thermal BAG [BAG ...] --out profile.yaml` fits the heat scale and the
 conductances to ambient (`analysis.calibrate.FITTED_PARAMETERS`) to every probe reading of the bags
@@ -13,6 +13,15 @@ prints them beside the base mode each one replaces, and writes a structure file
 (`model.structure`; the simulator takes it as `-p structure_file:=...`) whose matched modes carry
 the identified natural frequency and damping ratio. Modal masses and shape coefficients stay the
 base structure's (default: the packaged one): an operating record gives no modal mass.
+
+`tbm-rig calibrate clearance (--endplay-um E | --rolling-torque-n-m T [--speed-rpm N]) [--out FILE]
+[--base P]` turns a measurement on the assembled cutter into the pair's adjusted clearance c0
+(`fit.adjusted_clearance_m`): from the axial play e_a, c0 = e_a tan(alpha_m) (`model.assembly`; a
+negative endplay is a preload); from the rolling torque of the pair without radial load and without
+seals, the c0 whose SKF friction moment at the pair's preload is T (`model.mounting`; only a preload,
+c0 < 0, can be found so). Prints c0 in µm and the relation used; with --out, writes a profile file that
+sets `fit.adjusted_clearance_m` (kind `assumed`, the project has no kind for a measurement on the
+user's rig; its source names the measurement and the date).
 """
 
 from __future__ import annotations
@@ -21,14 +30,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from tbm_rig_ros.cli._common import profile_choices, run_verb
+from tbm_rig_ros.cli._common import UsageError, profile_choices, run_verb
 
 
 def register(sub) -> argparse.ArgumentParser:
     cal = sub.add_parser("calibrate", help="fit the model to recorded bags: a profile file (thermal) or a "
                          "structure file (modal); no ROS needed",
                          description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    what = cal.add_subparsers(dest="what", metavar="{thermal,modal}")
+    what = cal.add_subparsers(dest="what", metavar="{thermal,modal,clearance}")
     thermal = what.add_parser("thermal", help="heat scale and conductances to ambient from the probe history")
     thermal.add_argument("bag", type=Path, nargs="+")
     thermal.add_argument("--out", type=Path, required=True, help="the profile file to write (YAML)")
@@ -41,6 +50,7 @@ def register(sub) -> argparse.ArgumentParser:
     thermal.add_argument("--probe-topic", default=None, help="the probe's topic when a bag has several")
     thermal.set_defaults(func=run_thermal)
     _register_modal(what)
+    _register_clearance(what)
     cal.set_defaults(func=lambda args: _usage(cal))
     return cal
 
@@ -102,8 +112,60 @@ def run_modal(args) -> int:
     return 0
 
 
+def _register_clearance(what) -> None:
+    clearance = what.add_parser("clearance", help="the pair's adjusted clearance c0 from a measured endplay or "
+                                "rolling torque (optionally written into a profile file)")
+    measured = clearance.add_mutually_exclusive_group(required=True)
+    measured.add_argument("--endplay-um", type=float, default=None,
+                          help="the pair's axial play, µm (negative: a preload)")
+    measured.add_argument("--rolling-torque-n-m", type=float, default=None,
+                          help="the pair's rolling torque without radial load and without seals, N m")
+    clearance.add_argument("--speed-rpm", type=float, default=20.0,
+                           help="the speed the rolling torque was measured at (default: 20 rpm)")
+    clearance.add_argument("--out", type=Path, default=None, help="the profile file to write (YAML)")
+    clearance.add_argument("--base", choices=profile_choices(), default="physical",
+                           help="the profile the clearance overrides (default: physical)")
+    clearance.set_defaults(func=run_clearance)
+
+
+def run_clearance(args) -> int:
+    import datetime
+    import math
+    from tbm_rig_ros.model.assembly import clearance_from_endplay_m, max_endplay_m
+    from tbm_rig_ros.model.mounting import clearance_from_rolling_torque_m
+    from tbm_rig_ros.model.profile_file import Override, ProfileFile, write_profile_file
+    from tbm_rig_ros.model.profiles import Profile, profile_parameters
+    from tbm_rig_ros.model.provenance import Kind
+    params = profile_parameters(args.base)
+    alpha = params.geometry.mean_contact_angle_rad
+    if args.endplay_um is not None:
+        limit_um = max_endplay_m(params.geometry) * 1e6
+        if not (math.isfinite(args.endplay_um) and abs(args.endplay_um) <= limit_um):
+            raise UsageError(f"--endplay-um must be in [{-limit_um:.1f}, {limit_um:.1f}] um (an adjusted clearance "
+                             f"within +-200 um), got {args.endplay_um:g}")
+        c0 = clearance_from_endplay_m(args.endplay_um * 1e-6, params.geometry)
+        how = (f"c0 = e_a tan(alpha_m) = {args.endplay_um:g} um x tan({math.degrees(alpha):.2f} deg) "
+               f"(model.assembly.clearance_from_endplay_m)")
+        measured = f"endplay {args.endplay_um:g} um"
+    else:
+        c0 = clearance_from_rolling_torque_m(args.rolling_torque_n_m, args.speed_rpm, params)
+        how = (f"c0: SKF friction moment of the pair at no radial load and the preload of c0 = "
+               f"{args.rolling_torque_n_m:g} N m at {args.speed_rpm:g} rpm, seals excluded "
+               f"(model.mounting.clearance_from_rolling_torque_m)")
+        measured = f"rolling torque {args.rolling_torque_n_m:g} N m at {args.speed_rpm:g} rpm"
+    print(f"adjusted clearance c0 = {c0 * 1e6:.3f} um ({'preload' if c0 < 0 else 'clearance'})")
+    print(how)
+    if args.out is not None:
+        source = f"measured: {measured} on {datetime.date.today().isoformat()} (tbm-rig calibrate clearance)"
+        profile = ProfileFile(Profile.parse(args.base), source,
+                              (Override("fit.adjusted_clearance_m", c0, None, Kind.ASSUMED, source),),
+                              {"relation": how})
+        print(f"[calibrate] wrote {write_profile_file(profile, args.out)}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
-    """`python -m tbm_rig_ros.cli.calibrate {thermal,modal} ...`, as `tbm-rig calibrate {thermal,modal} ...`."""
+    """`python -m tbm_rig_ros.cli.calibrate {thermal,modal,clearance} ...`, as `tbm-rig calibrate ...`."""
     parser = argparse.ArgumentParser(prog="tbm-rig")
     register(parser.add_subparsers())
     args = parser.parse_args(["calibrate", *(sys.argv[1:] if argv is None else argv)])

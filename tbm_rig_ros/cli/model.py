@@ -1,11 +1,15 @@
-"""`tbm-rig model`: the model's analogues of the paper's Figs 5–7, 9–11 and Section 2.1."""
+"""`tbm-rig model`: the model's analogues of the paper's Figs 5–7, 9–11 and Section 2.1.
+
+`tbm-rig model --assembly [--json] [--profile P]`: cold clearance, preload, stiffness, heat,
+temperatures and vibration under each order of assembly (`fit.assembly`) at 2 / 5 / 8 kN and
+25 / 30 / 35 µm, 20 rpm (writes no files)."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
-from tbm_rig_ros.cli._common import profile_choices
+from tbm_rig_ros.cli._common import UsageError, profile_choices
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -16,13 +20,18 @@ def register(sub) -> argparse.ArgumentParser:
                       help="print every row of the model table as a JSON list (and write no files)")
     what.add_argument("--provenance", action="store_true",
                       help="list every model parameter with its value, kind and source (and write no files)")
+    mod.add_argument("--assembly", action="store_true",
+                     help="heat, stiffness and vibration under each order of assembly (fit.assembly) at the "
+                          "paper's loads and interferences (with --json: as JSON; writes no files)")
     mod.add_argument("--profile", choices=profile_choices(), default="physical",
-                     help="the profile whose parameters --provenance lists (default: physical)")
+                     help="the profile whose parameters --provenance or --assembly use (default: physical)")
     mod.set_defaults(func=run)
     return mod
 
 
 def run(args) -> int:
+    if args.assembly:
+        return _run_assembly(args)
     if args.provenance:
         from tbm_rig_ros.model.profiles import profile_parameter_sources
         from tbm_rig_ros.paper.model_table import provenance_text
@@ -40,4 +49,13 @@ def run(args) -> int:
     paths = draw_all(report.figures, args.out)
     paths.append(write_table_csv(report.rows, args.out / "model_table.csv"))
     print(f"\n[model] wrote {len(paths)} files to {args.out}: " + ", ".join(p.name for p in paths))
+    return 0
+
+
+def _run_assembly(args) -> int:
+    if args.provenance:
+        raise UsageError("--assembly and --provenance cannot be combined")
+    from tbm_rig_ros.paper.assembly_table import assembly_json, assembly_rows, assembly_text
+    rows = assembly_rows(args.profile)
+    print(assembly_json(rows) if args.json else assembly_text(rows))
     return 0

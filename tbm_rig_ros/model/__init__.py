@@ -9,7 +9,10 @@ module              responsibility
 ==================  ============================================================================
 ``errors``          ``ModelInputError`` and the range checks that raise it
 ``catalogue``       ``BearingGeometry`` (``BEARING_32006X``) and ``Material`` (``BEARING_STEEL``)
-``press_fit``       Lame press fit: pressure, hoop stress, raceway growth, clearance, thermal fit
+``press_fit``       Lame press fits (cone on shaft, cup in hub): pressure, hoop stress, raceway change
+``assembly``        ``Assembly``: the order of assembly (a named option); c0 from a measured endplay
+``mounting``        the mounted clearance per assembly (rig and stiffness share it); c0 from a rolling torque
+``assembly_comparison``  heat, stiffness and vibration under each order of assembly
 ``contact``         Palmgren line contact and the discrete radial load distribution / stiffness
 ``heat``            heat sources: bearing friction, rock rolling work, seal drag; node placement
 ``thermal``         lumped transient thermal network, exact matrix-exponential steps, steady state

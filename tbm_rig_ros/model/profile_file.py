@@ -93,9 +93,10 @@ def _coerce(path: str, current: Any, value: Any) -> Any:
     """``value`` in the type of the field's current value, or ProfileFileError."""
     if isinstance(current, enum.Enum):
         members = [m.name for m in type(current)]
-        if isinstance(value, str) and value.upper() in members:
-            return type(current)[value.upper()]
-        raise ProfileFileError(f"{path} must be one of {members}, got {value!r}")
+        name = value.strip().upper().replace("-", "_").replace(" ", "_") if isinstance(value, str) else None
+        if name in members:  # any case, '-' or ' ' for '_': adjusted-after-mounting
+            return type(current)[name]
+        raise ProfileFileError(f"{path} must be one of {members} (any case), got {value!r}")
     if isinstance(current, bool) or isinstance(value, bool):
         raise ProfileFileError(f"{path}: only numeric and named (enum) parameters can be set, got {value!r}")
     if isinstance(current, int):

@@ -16,15 +16,13 @@ import numpy as np
 
 from .catalogue import BearingGeometry
 from .contact import ContactParameters, contact_constant, contact_stiffness_n_per_m
-from .pair import PairParameters, assembled_clearance_m, solve_pair
+from .pair import PairParameters, solve_pair
 from .errors import ModelConvergenceError, require_in_range
 from .excitation import ExcitationInput
-from .press_fit import (effective_interference_m, lame_fit, operating_clearance_m,
-                  thermal_clearance_change_m)
 from .heat import heat_by_node, heat_sources
 from .thermal import Node, ThermalNetwork
-from .thermal_displacement import thermal_displacement
 from .light_vibration import LightVibration
+from .mounting import mounting
 from .rig_vibration import NO_SAMPLES, RigVibration, Segment, segment
 from .parameters import OperatingPoint, RigParameters
 
@@ -172,16 +170,10 @@ def steady_temperatures_c(op: OperatingPoint, params: RigParameters,
 
 def _quasi_static(op: OperatingPoint, params: RigParameters, temperatures_c: np.ndarray,
                   heat_w: float) -> _QuasiStatic:
-    """Fit, clearance, load distribution and stiffness at the given node temperatures."""
-    g, mat, ref = params.geometry, params.material, params.fit.reference_temperature_c
-    rise = [float(t) - ref for t in temperatures_c]
-    fit_change = thermal_displacement(g, mat, mat, params.thermal_displacement, rise[Node.SHAFT], rise[Node.CONE],
-                                      op.ambient_temperature_c - ref).fit_change_m
-    effective = effective_interference_m(op.interference_um * 1e-6, g.bore_m, params.fit.shaft_finish)
-    fit = lame_fit(effective + fit_change, g, mat, mat, params.fit.shaft_bore_m)
-    clearance = operating_clearance_m(
-        assembled_clearance_m(params.fit.adjusted_clearance_m, g, params.pair), fit,
-        thermal_clearance_change_m(g, mat, rise[Node.ROLLERS], rise[Node.CONE], rise[Node.CUP]))
+    """Fit, clearance (``mounting``: per ``params.fit.assembly``), load distribution and stiffness at the
+    given node temperatures."""
+    mounted = mounting(params, op.interference_um, temperatures_c, op.ambient_temperature_c)
+    fit_change, fit, clearance = mounted.fit_change_m, mounted.cone_fit, mounted.clearance_m
     state = _pair_load_distribution(params, op.radial_load_n, clearance)
     snapshot = BearingSnapshot(
         float(op.radial_load_n), float(op.speed_rpm), float(op.interference_um), fit_change * 1e6,

@@ -13,7 +13,8 @@ Definitions (one bearing of the pair, SI):
 * **Bearing radial stiffness versus interference** (Fig. 7): dF/dx of one bearing of the 5-DOF
   back-to-back pair (``pair.solve_pair``) carrying the cutter load F at the pair centre (each
   bearing F / 2), roller on the load line, cold (no thermal change), with the radial clearance
-  reduced by the press fit: c = assembled clearance - raceway growth (``press_fit.lame_fit``).
+  reduced by the press fit: c = assembled clearance - raceway growth (``press_fit.lame_fit``) when
+  the pair is set before pressing (the default ``FitParameters.assembly``; ``mounting`` for the others).
   Textbook Palmgren in every profile (the paper profile's stiffness factor acts only on the
   Figs 5/6 per-contact values, see ``contact``). ``preload_n`` is the pair's axial preload at no
   external load for the same clearance.
@@ -32,8 +33,8 @@ import numpy as np
 from .contact import (axial_component_n_per_m, contact_constant, contact_stiffness_n_per_m, load_distribution,
                       per_bearing_load_n, radial_component_n_per_m)
 from .errors import ModelInputError, require_in_range, require_positive
-from .pair import assembled_clearance_m, pair_preload_n, read_only, solve_pair
-from .press_fit import effective_interference_m, lame_fit, operating_clearance_m
+from .mounting import cold_mounted_clearance_m
+from .pair import pair_preload_n, read_only, solve_pair
 from .parameters import RigParameters
 
 __all__ = [
@@ -164,11 +165,9 @@ def stiffness_vs_load(params: RigParameters, loads_n: object = FIG5_LOADS_N,
 
 
 def cold_clearance_m(params: RigParameters, interference_um: float) -> float:
-    """Radial clearance of the mounted pair at the reference temperature for an apparent interference."""
-    g, mat = params.geometry, params.material
-    effective = effective_interference_m(interference_um * 1e-6, g.bore_m, params.fit.shaft_finish)
-    fit = lame_fit(effective, g, mat, mat, params.fit.shaft_bore_m)
-    return operating_clearance_m(assembled_clearance_m(params.fit.adjusted_clearance_m, g, params.pair), fit, 0.0)
+    """Radial clearance of the mounted pair at the reference temperature for an apparent interference,
+    per ``params.fit.assembly`` (``mounting.cold_mounted_clearance_m``)."""
+    return cold_mounted_clearance_m(params, interference_um)
 
 
 def stiffness_vs_interference(params: RigParameters, load_n: float = 2000.0,

@@ -110,9 +110,9 @@ def test_a_missing_bag_and_a_bad_base_file_are_refused_in_one_line(bag, tmp_path
     assert "'modes' must be a non-empty list" in _error_line(capsys)
 
 
-def test_calibrate_lists_both_subcommands(capsys):
+def test_calibrate_lists_its_subcommands(capsys):
     assert main(["calibrate"]) == 2
-    assert "{thermal,modal}" in capsys.readouterr().out
+    assert "{thermal,modal,clearance}" in capsys.readouterr().out
 
 
 def test_the_help_states_the_analysis_defaults():
