@@ -1,4 +1,8 @@
-"""`tbm-rig model`: the model's analogues of the paper's Figs 5–7, 9–11 and Section 2.1."""
+"""`tbm-rig model`: the model's analogues of the paper's Figs 5–7, 9–11 and Section 2.1.
+
+`tbm-rig model --assembly [--json] [--profile P]`: cold clearance, preload, stiffness, heat,
+temperatures and vibration under each order of assembly (`fit.assembly`) at 2 / 5 / 8 kN and
+25 / 30 / 35 µm, 20 rpm (writes no files)."""
 
 from __future__ import annotations
 
@@ -25,8 +29,11 @@ def register(sub) -> argparse.ArgumentParser:
                      help="--sensitivity: Sobol' base samples N, a power of 2 (default 32: N (k + 2) runs)")
     mod.add_argument("--trajectories", type=int, default=4, help="--sensitivity: Morris trajectories (default 4)")
     mod.add_argument("--no-cache", action="store_true", help="--sensitivity: recompute, and store nothing")
+    what.add_argument("--assembly", action="store_true",
+                      help="heat, stiffness and vibration under each order of assembly (fit.assembly) at the "
+                           "paper's loads and interferences (with --json: as JSON; writes no files)")
     mod.add_argument("--profile", choices=profile_choices(), default="physical",
-                     help="the profile whose parameters --provenance lists (default: physical)")
+                     help="the profile whose parameters --provenance or --assembly use (default: physical)")
     mod.set_defaults(func=run)
     return mod
 
@@ -34,6 +41,8 @@ def register(sub) -> argparse.ArgumentParser:
 def run(args) -> int:
     if args.sensitivity:
         return _sensitivity(args)
+    if args.assembly:
+        return _run_assembly(args)
     if args.provenance:
         from tbm_rig_ros.model.profiles import profile_parameter_sources
         from tbm_rig_ros.paper.model_table import provenance_text
@@ -66,4 +75,13 @@ def _sensitivity(args) -> int:
     result = sensitivity(args.profile, design, use_cache=not args.no_cache,
                          progress=lambda m: print(f"[model] {m}", file=sys.stderr, flush=True))
     print(sensitivity_json(result) if args.json else sensitivity_text(result))
+    return 0
+
+
+def _run_assembly(args) -> int:
+    if args.provenance:
+        raise UsageError("--assembly and --provenance cannot be combined")
+    from tbm_rig_ros.paper.assembly_table import assembly_json, assembly_rows, assembly_text
+    rows = assembly_rows(args.profile)
+    print(assembly_json(rows) if args.json else assembly_text(rows))
     return 0
