@@ -29,9 +29,9 @@ def register(sub) -> argparse.ArgumentParser:
                      help="--sensitivity: Sobol' base samples N, a power of 2 (default 32: N (k + 2) runs)")
     mod.add_argument("--trajectories", type=int, default=4, help="--sensitivity: Morris trajectories (default 4)")
     mod.add_argument("--no-cache", action="store_true", help="--sensitivity: recompute, and store nothing")
-    what.add_argument("--assembly", action="store_true",
-                      help="heat, stiffness and vibration under each order of assembly (fit.assembly) at the "
-                           "paper's loads and interferences (with --json: as JSON; writes no files)")
+    mod.add_argument("--assembly", action="store_true",
+                     help="heat, stiffness and vibration under each order of assembly (fit.assembly) at the "
+                          "paper's loads and interferences (with --json: as JSON; writes no files)")
     mod.add_argument("--profile", choices=profile_choices(), default="physical",
                      help="the profile whose parameters --provenance or --assembly use (default: physical)")
     mod.set_defaults(func=run)
@@ -39,10 +39,10 @@ def register(sub) -> argparse.ArgumentParser:
 
 
 def run(args) -> int:
-    if args.sensitivity:
-        return _sensitivity(args)
     if args.assembly:
         return _run_assembly(args)
+    if args.sensitivity:
+        return _sensitivity(args)
     if args.provenance:
         from tbm_rig_ros.model.profiles import profile_parameter_sources
         from tbm_rig_ros.paper.model_table import provenance_text
@@ -79,8 +79,8 @@ def _sensitivity(args) -> int:
 
 
 def _run_assembly(args) -> int:
-    if args.provenance:
-        raise UsageError("--assembly and --provenance cannot be combined")
+    if args.provenance or args.sensitivity:
+        raise UsageError(f"--assembly and --{'provenance' if args.provenance else 'sensitivity'} cannot be combined")
     from tbm_rig_ros.paper.assembly_table import assembly_json, assembly_rows, assembly_text
     rows = assembly_rows(args.profile)
     print(assembly_json(rows) if args.json else assembly_text(rows))

@@ -16,7 +16,7 @@ from tbm_rig_ros.paper.errors import PaperError
 from tbm_rig_ros.paper.published import PAPER_THERMAL
 
 C0 = "fit.adjusted_clearance_m"
-TINY = sens.Design(sobol_n=16, morris_r=4, workers=1)
+TINY = sens.Design(sobol_n=64, morris_r=4, workers=1)
 
 
 def _cheap(params, damping, ambient_c=None):
