@@ -67,7 +67,8 @@ def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None,
     from tbm_rig_ros.paper.rows import rows_text
     options = ModelDynamicsOptions(seeds=tuple(range(model_seeds))) if model_seeds else None
     say = lambda m: print(f"[analyse] {m}", flush=True)  # noqa: E731
-    bands = _sensitivity(sensitivity_samples, say)
+    design = _design(sensitivity_samples)
+    bands = None if design is None else (lambda: _sensitivity(design, say))
     report = build_paper_report(bags, out, progress=say, model_dynamics=options, budget=budget or DEFAULT_BUDGET,
                                 sensitivity=bands)
     with_paper = [r for r in report.rows if r.paper is not None]
@@ -80,16 +81,21 @@ def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None,
     return 0
 
 
-def _sensitivity(samples: int, say):
-    """The physical profile's sensitivity over the assumed ranges (cached), or None for 0 samples."""
+def _design(samples: int):
+    """The sensitivity's design for ``--sensitivity-samples`` (None for 0: left out)."""
     if samples == 0:
         return None
     from tbm_rig_ros.paper.errors import PaperError
-    from tbm_rig_ros.paper.sensitivity import Design, sensitivity
+    from tbm_rig_ros.paper.sensitivity import Design
     try:
-        design = Design(sobol_n=samples)
+        return Design(sobol_n=samples)
     except PaperError as exc:
         raise UsageError(f"--sensitivity-samples {samples} refused: {exc} (or 0 to leave it out)") from None
+
+
+def _sensitivity(design, say):
+    """The physical profile's sensitivity over the assumed ranges (cached)."""
+    from tbm_rig_ros.paper.sensitivity import sensitivity
     result = sensitivity("physical", design, progress=say)
     say(f"sensitivity over the assumed ranges: {'cached' if result.cached else f'{result.seconds:.0f} s'}")
     return result

@@ -49,9 +49,10 @@ is the standard TBM disc). ASSUMED: the paper gives no disc diameter; its cutter
 pair (30 mm bore, 55 mm cups), about a quarter of a 17-inch cutter's bearings, and the hub and
 ring estimate of ``thermal`` (a ~160 mm ring) fit a 6.5-inch disc. One place for the number:
 ``RigParameters.cutter_radius_m`` and ``RockParameters.cutter_radius_m`` take it as default."""
-CUTTER_RADIUS_PLAUSIBLE_M = (0.05, 0.216)
-CUTTER_RADIUS_WHY = ("a 100 mm laboratory disc (0.05 m) up to the standard 17-inch TBM disc (0.216 m); "
-                     "the 30 mm bore pair makes the lower half likelier")
+CUTTER_RADIUS_PLAUSIBLE_M = (0.0635, 0.216)
+CUTTER_RADIUS_WHY = ("a 5-inch disc (0.0635 m: the smallest whose ring clears the hub that carries the 55 mm "
+                     "cups, ThermalParameters.disc_ring_bore_radius_m up to 0.06 m) up to the standard 17-inch "
+                     "TBM disc (0.216 m); the 30 mm bore pair makes the lower half likelier")
 ROLLING_COEFFICIENT_LOAD_QUANTUM_N = 0.01
 """Load resolution of the cached rolling coefficient."""
 

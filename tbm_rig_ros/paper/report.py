@@ -238,14 +238,15 @@ def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress |
                        order_bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES,
                        model_dynamics: ModelDynamicsOptions | None = None,
                        budget: MemoryBudget = DEFAULT_BUDGET,
-                       sensitivity: SensitivityResult | None = None) -> PaperReport:
+                       sensitivity: Callable[[], SensitivityResult | None] | None = None) -> PaperReport:
     """Analyse `bags`, write out_dir/report.html, out_dir/tables/*.csv, out_dir/figures/*.png.
     ``model_dynamics``: also the model's own Fig. 12/13 analysis at the paper's cases (with the
     default options 8 chipping seeds of 20 s per interference: about 20 s on two cores) when a bag
     has accelerometers; None leaves it out. ``budget``: the resident memory the hold signals and
     replays may use, whatever the bags' lengths (shared by the worker processes). ``sensitivity``:
-    the model's headline quantities over the assumed ranges (``paper.sensitivity``): the claims table
-    then says whether each verdict holds across them, and a section shows the bands."""
+    a function giving the model's headline quantities over the assumed ranges (``paper.sensitivity``),
+    called once the bags are read: the claims table then says whether each verdict holds across them,
+    and a section shows the bands."""
     say = progress or (lambda _msg: None)
     if not bags:
         raise AnalysisError("no bag given")
@@ -263,7 +264,7 @@ def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress |
         parts.append(_model_dynamics(next(b for b in summaries if b.run.accel), model_dynamics, say))
     whole = joined(parts)
     report = PaperReport(summaries, whole.rows, whole.figures, whole.not_compared, whole.findings, bases,
-                         sensitivity=sensitivity)
+                         sensitivity=None if sensitivity is None else sensitivity())
     return dataclasses.replace(report, paths=tuple(write_report(report, Path(out_dir))))
 
 

@@ -21,6 +21,10 @@ WINDOW_NS = (7_550_000_000, 11_450_000_000)   # the 5000 N hold, minus 1 s settl
 OPERATING_POINT = (5000.0, 20.0, 30.0)        # N, rpm, µm
 
 # (quantity, unit, measured, model) in the analyser's row order
+# Issue 26 re-recorded the sample bag (its model hash: the assembly options and the ranges are new fields) with
+# the friction's axial load the pair's own: measured x RMS 1.2374 -> 1.2548, peak 5.0909 -> 4.6077, y RMS
+# 0.35675 -> 0.34213, peak 1.6274 -> 1.4453 m/s² (a new recording; the topic order changed with it); model probe
+# 20.05533 -> 20.05500 C (less friction heat), the model's accelerations unchanged to 7 digits.
 # Issue 26 part 7 moved the model column (deliberately; the measured one is the bag's): a 6.5-inch disc (more CSM
 # rock heat at the hub: probe 20.05126 -> 20.05533 C at t = 11 s), the path's phases drawn from the geometry seed
 # and the cutterhead mode on the rock contact (14.6 Hz at 5 kN, was 18): x RMS 1.2298 -> 1.1332, peak 4.9424 ->
@@ -39,18 +43,19 @@ OPERATING_POINT = (5000.0, 20.0, 30.0)        # N, rpm, µm
 # loads and the clearance the temperatures, which moves the replay's stiffness and so the RMS / peak
 # (e.g. x RMS 0.48651 -> 0.48616; the contact-model changes of the same issue may share in that).
 ROWS = [
-    ("/rig/sensors/thermo_body/temperature at t=11 s", "°C", 20.0, 20.055325689994973),
-    ("/rig/sensors/dh5980_x/accel RMS", "m/s²", 1.2374408655951838, 1.1331726609850155),
-    ("/rig/sensors/dh5980_x/accel peak", "m/s²", 5.090865135192871, 3.6115938446504443),
-    ("/rig/sensors/dh5980_y/accel RMS", "m/s²", 0.356752008650014, 0.34310160007888296),
-    ("/rig/sensors/dh5980_y/accel peak", "m/s²", 1.6273964643478394, 1.4272625545964566),
+    ("/rig/sensors/thermo_body/temperature at t=11 s", "°C", 20.0, 20.05499819623358),
+    ("/rig/sensors/dh5980_y/accel RMS", "m/s²", 0.34213286686662076, 0.3431015544257554),
+    ("/rig/sensors/dh5980_y/accel peak", "m/s²", 1.4452509880065918, 1.4272625550198752),
+    ("/rig/sensors/dh5980_x/accel RMS", "m/s²", 1.2547679332226391, 1.1331723558452367),
+    ("/rig/sensors/dh5980_x/accel peak", "m/s²", 4.607726097106934, 3.6115938444375),
 ] + [(f"{topic} sequence gaps", "msgs", 0.0, 0.0) for topic in (
-    "/rig/plc/state", "/rig/sensors/dh5980_x/accel", "/rig/sensors/thermo_body/temperature",
-    "/rig/sensors/dh5980_y/accel", "/clock", "/rig/bearing/state", "/rig/bearing/vibration")]
+    "/rig/sensors/dh5980_y/accel", "/rig/sensors/dh5980_x/accel", "/rig/sensors/thermo_body/temperature",
+    "/clock", "/rig/bearing/state", "/rig/bearing/vibration", "/rig/plc/state")]
 
 # issue 12: SKF friction, CSM rock heat at the hub, body = the probe's node (hub); was 33.828 / 24.222 C / 1246.8 s
 # issue 26 part 7: the 6.5-inch disc's rock heat; was 24.73091579467568 / 24.46754272708421 / 1480.9388277829914
-STEADY_ROLLER_C, STEADY_BODY_C, ROLLER_TIME_TO_95_S = 24.936266492881096, 24.732013233494914, 1478.0985354513152
+# issue 26: the friction's axial load the pair's own; was 24.936266492881096 / 24.732013233494914 / 1478.0985354513152
+STEADY_ROLLER_C, STEADY_BODY_C, ROLLER_TIME_TO_95_S = 24.69014600622078, 24.60185482037082, 1486.7810244083296
 
 
 @pytest.fixture(scope="module")

@@ -284,11 +284,8 @@ def test_the_model_dynamics_section(model_dynamics_report):
     assert 'alt="model_paper_fig13_spectrum"' in html and 'alt="model_physical_fig13_spectrum"' in html
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "Fig. 13b/17b: the paper's 3X (0.45-0.50 m/s²) is a tone; the paper profile, refitted on 0.484 at 30 um "
-    "(factor 607), puts 3X (11.3 Hz) at ~0.41-0.48 m/s² under a floor of ~0.29-0.70 m/s²: since issue 26 part 7 "
-    "the cutterhead mode sits on the rock contact at 14.6 Hz (5 kN, 6.5-inch disc; was 18 Hz), the chipping "
-    "lifts the floor around 3X-4X and 4X (15.1 Hz) takes the resonance (2.0 m/s²)"))
+# The paper profile's 3X is a tone under the coherent rule (issue 26 part 6): a strict xfail while the
+# one-sided floor read the 14.6 Hz mode's flank, it passes since the seed-averaged spectrum judges it.
 def test_the_paper_profile_3x_is_a_tone(model_dynamics_report):
     report, _ = model_dynamics_report
     rows = [r for r in report.rows if r.section == "model dynamics" and "paper profile" in r.model_variant

@@ -105,3 +105,19 @@ def test_the_cli_prints_bands_and_claims_as_json(fake_model, capsys, monkeypatch
     assert {"fig7_stiffness_ratio", "seat_3x_mps2", "exponent_per_s"} <= names
     assert data["claims"]["fit-heats-bearing"]["outcome"] in (HOLDS, DEPENDS, FAILS)
     assert "samples" not in data and data["cached"] is False
+
+
+def test_the_report_shows_the_claims_over_the_ranges_and_the_bands(fake_model) -> None:
+    from types import SimpleNamespace
+
+    from tbm_rig_ros.paper import report_files
+    from tbm_rig_ros.paper.verdicts import judge_claims
+    result = sens.sensitivity("physical", TINY)
+    bands = band_verdicts(result)
+    claims = report_files._claims(judge_claims([]), bands)
+    assert "<th>over the assumed ranges</th>" in claims
+    assert claims.count("<b>holds across the ranges</b>") == sum(v.outcome == HOLDS for v in bands.values()) > 0
+    section = report_files._assumptions(SimpleNamespace(sensitivity=result))
+    assert all(q.name in section for q in result.quantities) and "computed in" in section
+    assert "not computed" in report_files._assumptions(SimpleNamespace(sensitivity=None))
+    assert "<b>not computed</b>" in report_files._claims(judge_claims([]), {})

@@ -8,8 +8,8 @@ rosbag2_bagfile_information:
   message_count: 2398
   topics_with_message_count:
     - topic_metadata:
-        name: /rig/plc/state
-        type: tbm_rig_msgs/msg/PlcState
+        name: /rig/sensors/dh5980_y/accel
+        type: tbm_rig_msgs/msg/AccelBlock
         serialization_format: cdr
         offered_qos_profiles:
           - history: unknown
@@ -27,8 +27,8 @@ rosbag2_bagfile_information:
               sec: 9223372036
               nsec: 854775807
             avoid_ros_namespace_conventions: false
-        type_description_hash: RIHS01_a520d3509be5d1e10e1e4e436ef07e3df80ece86470fcd01d61d0e2951343be6
-      message_count: 413
+        type_description_hash: RIHS01_196e465c38aa22c196adafe326b2ad6b4e017ff8fc28b2d2610c79466d739e29
+      message_count: 393
     - topic_metadata:
         name: /rig/sensors/dh5980_x/accel
         type: tbm_rig_msgs/msg/AccelBlock
@@ -73,28 +73,6 @@ rosbag2_bagfile_information:
             avoid_ros_namespace_conventions: false
         type_description_hash: RIHS01_72514a14126ab9f8a9abec974c78e5610a367b59db5da355ff1fb982d5bad4b8
       message_count: 19
-    - topic_metadata:
-        name: /rig/sensors/dh5980_y/accel
-        type: tbm_rig_msgs/msg/AccelBlock
-        serialization_format: cdr
-        offered_qos_profiles:
-          - history: unknown
-            depth: 0
-            reliability: reliable
-            durability: volatile
-            deadline:
-              sec: 9223372036
-              nsec: 854775807
-            lifespan:
-              sec: 9223372036
-              nsec: 854775807
-            liveliness: automatic
-            liveliness_lease_duration:
-              sec: 9223372036
-              nsec: 854775807
-            avoid_ros_namespace_conventions: false
-        type_description_hash: RIHS01_196e465c38aa22c196adafe326b2ad6b4e017ff8fc28b2d2610c79466d739e29
-      message_count: 393
     - topic_metadata:
         name: /clock
         type: rosgraph_msgs/msg/Clock
@@ -161,6 +139,28 @@ rosbag2_bagfile_information:
             avoid_ros_namespace_conventions: false
         type_description_hash: RIHS01_8450453d0a4572033c220947c2275d6d132a8a445100ae5679f5f1e86ef3c4a5
       message_count: 393
+    - topic_metadata:
+        name: /rig/plc/state
+        type: tbm_rig_msgs/msg/PlcState
+        serialization_format: cdr
+        offered_qos_profiles:
+          - history: unknown
+            depth: 0
+            reliability: reliable
+            durability: volatile
+            deadline:
+              sec: 9223372036
+              nsec: 854775807
+            lifespan:
+              sec: 9223372036
+              nsec: 854775807
+            liveliness: automatic
+            liveliness_lease_duration:
+              sec: 9223372036
+              nsec: 854775807
+            avoid_ros_namespace_conventions: false
+        type_description_hash: RIHS01_a520d3509be5d1e10e1e4e436ef07e3df80ece86470fcd01d61d0e2951343be6
+      message_count: 413
   compression_format: ""
   compression_mode: ""
   relative_file_paths:
@@ -177,7 +177,7 @@ rosbag2_bagfile_information:
     program: sample-5000N-20rpm-30um
     model_profile: physical
     vibration_model: dynamics
-    model.parameters_sha256: 0c08e6f193d844dc41f9c8c3cbb7bbf76c3007ccffe4f1431f901b917ad010c4
+    model.parameters_sha256: 15d1c3c750f82be7fc42e2663263819b29fd024b80d5bfb00a2450f121b05aa1
     recorder.received./clock: '394'
     recorder.written./clock: '394'
     recorder.lost./clock: '0'
@@ -234,5 +234,5 @@ rosbag2_bagfile_information:
     recorder.published./rig/sensors/thermo_body/temperature: '19'
     recorder.before_recording./rig/sensors/thermo_body/temperature: '0'
     recorder.missing./rig/sensors/thermo_body/temperature: '0'
-    recorder.max_unflushed_age_ms: '292.7'
+    recorder.max_unflushed_age_ms: '274.3'
   ros_distro: jazzy
