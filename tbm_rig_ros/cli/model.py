@@ -81,7 +81,14 @@ def _sensitivity(args) -> int:
 def _run_assembly(args) -> int:
     if args.provenance or args.sensitivity:
         raise UsageError(f"--assembly and --{'provenance' if args.provenance else 'sensitivity'} cannot be combined")
-    from tbm_rig_ros.paper.assembly_table import assembly_json, assembly_rows, assembly_text
+    import json
+
+    from tbm_rig_ros.paper.assembly_table import (assembly_dynamics, assembly_dynamics_text, assembly_json,
+                                                  assembly_rows, assembly_text)
     rows = assembly_rows(args.profile)
-    print(assembly_json(rows) if args.json else assembly_text(rows))
+    dynamics = assembly_dynamics(args.profile)
+    if args.json:
+        print(json.dumps({"quasi_static": json.loads(assembly_json(rows)), "dynamics": dynamics}, indent=1))
+    else:
+        print(assembly_text(rows) + "\n\n" + assembly_dynamics_text(dynamics))
     return 0

@@ -13,8 +13,8 @@ from tbm_rig_ros.model.profiles import profile_parameters
 from tbm_rig_ros.paper.published import (PAPER_FIG13_PEAK_MPS2, PAPER_THERMAL, PAPER_VIBRATION_LOAD_N,
                                          PAPER_VIBRATION_SPEED_RPM)
 
-__all__ = ["ASSEMBLY_INTERFERENCES_UM", "ASSEMBLY_LOADS_N", "ASSEMBLY_SPEED_RPM", "assembly_json", "assembly_rows",
-           "assembly_text"]
+__all__ = ["ASSEMBLY_INTERFERENCES_UM", "ASSEMBLY_LOADS_N", "ASSEMBLY_SPEED_RPM", "assembly_dynamics",
+           "assembly_dynamics_text", "assembly_json", "assembly_rows", "assembly_text"]
 
 ASSEMBLY_LOADS_N = (PAPER_THERMAL.low_load_n, PAPER_VIBRATION_LOAD_N, PAPER_THERMAL.high_load_n)
 ASSEMBLY_INTERFERENCES_UM = tuple(sorted(PAPER_FIG13_PEAK_MPS2))
@@ -46,3 +46,32 @@ def assembly_text(rows: tuple[AssemblyRow, ...]) -> str:
 def assembly_json(rows: tuple[AssemblyRow, ...]) -> str:
     return json.dumps([{**{k: v for k, v in vars(r).items() if k != "assembly"}, "assembly": r.assembly.name.lower()}
                        for r in rows], indent=1)
+
+
+def assembly_dynamics(profile: str = "physical") -> list[dict]:
+    """The bearing dynamics under each option at the paper's interferences, 5 kN, 20 rpm: the seat
+    sensor's peak and 3X (one chipping seed, the same for every row) from the 5-DOF dynamics model,
+    which sees the pair's clearance (the light model's vibration does not)."""
+    import dataclasses
+
+    from tbm_rig_ros.model.assembly import Assembly
+    from tbm_rig_ros.model.dynamics.system import DynamicsConfig
+    from tbm_rig_ros.paper.headline import vibration_quantities
+    base = profile_parameters(profile)
+    damping = DynamicsConfig.__dataclass_fields__["bearing_damping_ratio"].default
+    rows = []
+    for option in Assembly:
+        params = dataclasses.replace(base, fit=dataclasses.replace(base.fit, assembly=option))
+        for um in ASSEMBLY_INTERFERENCES_UM:
+            rows.append({"assembly": option.name.lower(), "interference_um": um,
+                         **vibration_quantities(params, damping, interference_um=um)})
+    return rows
+
+
+def assembly_dynamics_text(rows: list[dict]) -> str:
+    cells = [[r["assembly"], f"{r['interference_um']:.0f}", f"{r['seat_peak_mps2']:.3f}", f"{r['seat_3x_mps2']:.4f}"]
+             for r in rows]
+    return ("The 5-DOF bearing dynamics under each option, 5000 N, 20 rpm (one chipping seed, the same for every "
+            "row): the seat sensor's peak and 3X (X = the roller pass) in the DH5980 band.\n\n"
+            + text_table((Column("assembly", 24), Column("fit µm", 6, ">"), Column("seat peak m/s²", 14, ">"),
+                          Column("seat 3X m/s²", 12, ">")), cells))

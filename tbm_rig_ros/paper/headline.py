@@ -110,14 +110,15 @@ def cheap_quantities(params: RigParameters, damping_ratio: float, ambient_c: flo
     return out
 
 
-def _config(params: RigParameters, damping_ratio: float) -> DynamicsConfig:
+def _config(params: RigParameters, damping_ratio: float, interference_um: float = DYNAMIC_UM) -> DynamicsConfig:
     return DynamicsConfig(radial_load_n=DYNAMIC_LOAD_N, speed_rpm=PAPER_THERMAL.speed_rpm,
-                          interference_um=DYNAMIC_UM, rig=params, bearing_damping_ratio=damping_ratio)
+                          interference_um=interference_um, rig=params, bearing_damping_ratio=damping_ratio)
 
 
-def vibration_quantities(params: RigParameters, damping_ratio: float, seed: int = 0) -> dict[str, float]:
-    """Every quantity of ``VIBRATION`` for one parameter set (one simulation)."""
-    result = simulate(_config(params, damping_ratio), VIBRATION_RECORD_S, Solver.FAST, seed=seed)
+def vibration_quantities(params: RigParameters, damping_ratio: float, seed: int = 0,
+                         interference_um: float = DYNAMIC_UM) -> dict[str, float]:
+    """Every quantity of ``VIBRATION`` for one parameter set (one simulation; 30 µm unless told)."""
+    result = simulate(_config(params, damping_ratio, interference_um), VIBRATION_RECORD_S, Solver.FAST, seed=seed)
     if not result.success:
         raise PaperError(f"the vibration sample's solver failed: {result.message}")
     fs = result.sample_rate_hz

@@ -39,8 +39,11 @@ def test_text_and_json_name_every_option(rows) -> None:
 
 def test_the_cli_prints_the_table(rows, monkeypatch, capsys) -> None:
     monkeypatch.setattr(assembly_table, "assembly_rows", lambda profile="physical": rows)
+    fake = [{"assembly": "constant_force", "interference_um": 30.0, "seat_peak_mps2": 1.0, "seat_3x_mps2": 0.1}]
+    monkeypatch.setattr(assembly_table, "assembly_dynamics", lambda profile="physical": fake)
     assert main(["model", "--assembly", "--json"]) == 0
-    assert len(json.loads(capsys.readouterr().out)) == 3
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["quasi_static"]) == 3 and data["dynamics"] == fake
     assert main(["model", "--assembly"]) == 0
     assert "constant_force" in capsys.readouterr().out
     assert main(["model", "--assembly", "--provenance"]) == 2
