@@ -20,6 +20,7 @@ import numpy as np
 from tbm_rig_ros.model import (
     BEARING_32006X,
     BEARING_STEEL,
+    HeatParameters,
     OperatingPoint,
     Profile,
     ShaftFinish,
@@ -28,7 +29,8 @@ from tbm_rig_ros.model import (
     profile_parameters,
 )
 from tbm_rig_ros.model.profiles import profile_parameter_sources
-from tbm_rig_ros.model.provenance import Kind
+from tbm_rig_ros.model.paper_profile import LOAD_INDEPENDENT_TORQUE_PAPER_N_M
+from tbm_rig_ros.model.provenance import Kind, provenance_of
 from tbm_rig_ros.model.press_fit import HOOP_STRESS_GUIDELINE_PA, effective_interference_m
 from tbm_rig_ros.model.fits.iso286 import fit as iso_fit
 from tbm_rig_ros.model.fits.iso492 import bearing_fit
@@ -71,8 +73,17 @@ REQUIRED_LOAD_N, REQUIRED_TEMPERATURE_DIFFERENCE_K = 5000.0, 30.0
 FITTED, CHOSEN, PREDICTED = "fitted", "chosen-to-match", "predicted"
 ROLES = (FITTED, CHOSEN, PREDICTED)
 _LEGACY_ROLES = {"fitted on": FITTED}   # the first round's spelling, still accepted
+def _plausible_high(cls: type, name: str) -> float:
+    prov = provenance_of(cls, name)
+    if prov is None or prov.plausible is None:
+        raise ValueError(f"{cls.__name__}.{name} has no plausible range")
+    return prov.plausible[1]
+
+
 FIG15_16_INTERFERENCE_UM = (30.0, 0.0)
 """Sec. 4 / Figs 15, 16: with the interference fit (the rig's 30 µm, the paper's optimum) and without."""
+_OMEGA_20_RPM = 2.0 * math.pi * 20.0 / 60.0
+_SKF_DRAG_MAX_N_M = _plausible_high(HeatParameters, "load_independent_torque_n_m")
 
 
 @dataclass(frozen=True)
@@ -235,7 +246,11 @@ def _thermal_rows(physical, paper) -> list[ModelRow]:
     span = f"{LOADS_N[first]:.0f}→{LOADS_N[last]:.0f} N, {p.speed_rpm:.0f} rpm"
     fig9, fig10, fig11 = (("Fig. 9",), ("Fig. 10",), ("Fig. 11",))
     heat_note = ("physical heat paths give a lower level (same rise); HEAT_SCALE_PAPER and "
-                 "LOAD_INDEPENDENT_TORQUE_PAPER_N_M are fitted on the two roller values")
+                 f"LOAD_INDEPENDENT_TORQUE_PAPER_N_M are fitted on the two roller values; that torque, "
+                 f"{LOAD_INDEPENDENT_TORQUE_PAPER_N_M:.1f} N·m ({LOAD_INDEPENDENT_TORQUE_PAPER_N_M * _OMEGA_20_RPM:.0f} W "
+                 f"at 20 rpm), is more than ten times any SKF-based estimate of a load-independent drag (< "
+                 f"{_SKF_DRAG_MAX_N_M:g} N·m, the physical profile's plausible range): a stand-in for heat the paper's "
+                 "model has and ours does not")
     rise_role = _role(Profile.PHYSICAL, fig10)
     return [
         ModelRow("Fig. 9", "rollers: 95 % of the rise, 5000 N", "min", time_phys.time_to_steady_s / 60,

@@ -200,3 +200,11 @@ def test_provenance_lists_every_parameter_with_its_kind(profile: str) -> None:
     assert kind_of["geometry.bore_m"] == "measured-in-paper"
     expected = "chosen-to-match" if profile == "paper" else "textbook"
     assert kind_of["contact.stiffness_factor"] == expected
+
+
+def test_the_fitted_torque_is_said_to_be_far_above_any_skf_estimate(json_rows):
+    # the paper profile's load-independent torque (fitted on Fig. 10) against the physical range's 1 N·m
+    from tbm_rig_ros.model.paper_profile import LOAD_INDEPENDENT_TORQUE_PAPER_N_M
+    [row] = [r for r in json_rows if r["quantity"] == "roller temperature, 2000 N"]
+    assert LOAD_INDEPENDENT_TORQUE_PAPER_N_M > 10.0
+    assert f"{LOAD_INDEPENDENT_TORQUE_PAPER_N_M:.1f} N·m" in row["note"] and "ten times" in row["note"]
