@@ -178,6 +178,8 @@ class ThermalCalibration:
     bags: tuple[BagData, ...]
     uncertainty: SigmaMethod
     warnings: tuple[str, ...] = field(default=())
+    measured: tuple[Override, ...] = field(default=())
+    """Values measured on the rig and held fixed in the fit (e.g. c0 from an endplay), written with them."""
 
     @property
     def ill_conditioned(self) -> bool:
@@ -187,7 +189,7 @@ class ThermalCalibration:
         names = ", ".join(str(b.run.path) for b in self.bags)
         provenance = f"fitted on {names} by tbm-rig calibrate thermal"
         overrides = tuple(Override(f.path, f.value, f.sigma, Kind.CHOSEN_TO_MATCH, provenance) for f in self.fitted)
-        return ProfileFile(self.base, provenance, overrides, self.fit_record())
+        return ProfileFile(self.base, provenance, self.measured + overrides, self.fit_record())
 
     def fit_record(self) -> dict:
         return {
@@ -385,9 +387,11 @@ def _base_values(base: RigParameters, paths: Sequence[str]) -> np.ndarray:
 def calibrate_runs(runs: Sequence[RecordedRun], base: Profile | str = Profile.PHYSICAL,
                    probe_lag_s: float = DEFAULT_PROBE_LAG_S, ambient_c: float | None = None,
                    probe_topic: str | None = None, fitted: Sequence[str] = FITTED_PARAMETERS,
-                   probe_lag_sigma_s: float | None = None) -> ThermalCalibration:
+                   probe_lag_sigma_s: float | None = None, measured: Sequence[Override] = ()) -> ThermalCalibration:
     """Fit `fitted` (dotted paths) jointly on every bag's probe history. `probe_lag_sigma_s`: the
-    probe lag's 1-sigma uncertainty (default: half the median reading interval)."""
+    probe lag's 1-sigma uncertainty (default: half the median reading interval). `measured`: values
+    measured on the rig (e.g. ``fit.adjusted_clearance_m`` from an endplay), held fixed in the fit and
+    written into its profile file."""
     if not runs:
         raise AnalysisError("no bag to calibrate on")
     if not (math.isfinite(probe_lag_s) and 0.0 <= probe_lag_s <= 3600.0):
@@ -399,7 +403,8 @@ def calibrate_runs(runs: Sequence[RecordedRun], base: Profile | str = Profile.PH
         raise AnalysisError("no usable hold in any bag: a cool-down alone cannot tell the heat scale; "
                             f"calibration needs a hold of at least {MIN_SEGMENT_S:g} s")
     profile = Profile.parse(base)
-    params0 = profile_parameters(profile, RigParameters(seed=rp.REPLAY_SEED))
+    params0 = apply_overrides(profile_parameters(profile, RigParameters(seed=rp.REPLAY_SEED)),
+                              {m.path: m.value for m in measured})
     base_values = _base_values(params0, fitted)
     readings = np.concatenate([b.readings_c for b in bags])
 
@@ -418,7 +423,8 @@ def calibrate_runs(runs: Sequence[RecordedRun], base: Profile | str = Profile.PH
         raise AnalysisError(f"the fit left the model's allowed range: {exc}") from None
     lag_sigma_s = default_lag_sigma_s(bags) if probe_lag_sigma_s is None else float(probe_lag_sigma_s)
     dr_dlag = _residual_lag_derivative(bags, parameters(result.x), probe_lag_s)
-    return _summary(result, profile, fitted, base_values, bags, probe_lag_s, bound, dr_dlag, lag_sigma_s)
+    summary = _summary(result, profile, fitted, base_values, bags, probe_lag_s, bound, dr_dlag, lag_sigma_s)
+    return dataclasses.replace(summary, measured=tuple(measured))
 
 
 def default_lag_sigma_s(bags: Sequence[BagData]) -> float:

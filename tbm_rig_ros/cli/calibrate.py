@@ -52,6 +52,7 @@ def register(sub) -> argparse.ArgumentParser:
     thermal.add_argument("--ambient-c", type=float, default=None,
                          help="ambient temperature (°C); default: each bag's first probe reading")
     thermal.add_argument("--probe-topic", default=None, help="the probe's topic when a bag has several")
+    _measured_clearance_options(thermal, required=False)
     thermal.set_defaults(func=run_thermal)
     _register_modal(what)
     _register_clearance(what)
@@ -68,8 +69,16 @@ def run_thermal(args) -> int:
     from tbm_rig_ros.analysis.calibrate import DEFAULT_PROBE_LAG_S, calibrate_thermal, calibration_text
     from tbm_rig_ros.model.profile_file import write_profile_file
     lag = DEFAULT_PROBE_LAG_S if args.probe_lag_s is None else args.probe_lag_s
+    measured = ()
+    if args.endplay_um is not None or args.rolling_torque_n_m is not None:
+        c0, how, source = _measured_clearance(args)
+        print(f"[calibrate] the pair's clearance held at the measured c0 = {c0 * 1e6:.3f} um: {how}")
+        from tbm_rig_ros.model.profile_file import Override
+        from tbm_rig_ros.model.provenance import Kind
+        measured = (Override("fit.adjusted_clearance_m", c0, None, Kind.ASSUMED, source),)
     result = calibrate_thermal(args.bag, base=args.base, probe_lag_s=lag, ambient_c=args.ambient_c,
-                               probe_topic=args.probe_topic, probe_lag_sigma_s=args.probe_lag_sigma_s)
+                               probe_topic=args.probe_topic, probe_lag_sigma_s=args.probe_lag_sigma_s,
+                               measured=measured)
     path = write_profile_file(result.profile_file(), args.out)
     print(calibration_text(result))
     for warning in result.warnings:
@@ -119,27 +128,31 @@ def run_modal(args) -> int:
 def _register_clearance(what) -> None:
     clearance = what.add_parser("clearance", help="the pair's adjusted clearance c0 from a measured endplay or "
                                 "rolling torque (optionally written into a profile file)")
-    measured = clearance.add_mutually_exclusive_group(required=True)
-    measured.add_argument("--endplay-um", type=float, default=None,
-                          help="the pair's axial play, µm (negative: a preload)")
-    measured.add_argument("--rolling-torque-n-m", type=float, default=None,
-                          help="the pair's rolling torque without radial load and without seals, N m")
-    clearance.add_argument("--speed-rpm", type=float, default=20.0,
-                           help="the speed the rolling torque was measured at (default: 20 rpm)")
+    _measured_clearance_options(clearance, required=True)
     clearance.add_argument("--out", type=Path, default=None, help="the profile file to write (YAML)")
     clearance.add_argument("--base", choices=profile_choices(), default="physical",
                            help="the profile the clearance overrides (default: physical)")
     clearance.set_defaults(func=run_clearance)
 
 
-def run_clearance(args) -> int:
+def _measured_clearance_options(parser: argparse.ArgumentParser, required: bool) -> None:
+    measured = parser.add_mutually_exclusive_group(required=required)
+    measured.add_argument("--endplay-um", type=float, default=None,
+                          help="the pair's measured axial play, µm (negative: a preload): sets its clearance c0")
+    measured.add_argument("--rolling-torque-n-m", type=float, default=None,
+                          help="the pair's rolling torque at set-up without radial load and without seals, N m: "
+                               "sets its clearance c0")
+    parser.add_argument("--speed-rpm", type=float, default=20.0,
+                        help="the speed the rolling torque was measured at (default: 20 rpm)")
+
+
+def _measured_clearance(args) -> tuple[float, str, str]:
+    """(c0 in m, the relation used, the provenance text) from --endplay-um or --rolling-torque-n-m."""
     import datetime
     import math
     from tbm_rig_ros.model.assembly import clearance_from_endplay_m, max_endplay_m
     from tbm_rig_ros.model.mounting import clearance_from_rolling_torque_m
-    from tbm_rig_ros.model.profile_file import Override, ProfileFile, write_profile_file
-    from tbm_rig_ros.model.profiles import Profile, profile_parameters
-    from tbm_rig_ros.model.provenance import Kind
+    from tbm_rig_ros.model.profiles import profile_parameters
     params = profile_parameters(args.base)
     alpha = params.geometry.mean_contact_angle_rad
     if args.endplay_um is not None:
@@ -157,10 +170,17 @@ def run_clearance(args) -> int:
                f"{args.rolling_torque_n_m:g} N m at {args.speed_rpm:g} rpm, seals excluded "
                f"(model.mounting.clearance_from_rolling_torque_m)")
         measured = f"rolling torque {args.rolling_torque_n_m:g} N m at {args.speed_rpm:g} rpm"
+    return c0, how, f"measured: {measured} on {datetime.date.today().isoformat()} (tbm-rig calibrate)"
+
+
+def run_clearance(args) -> int:
+    from tbm_rig_ros.model.profile_file import Override, ProfileFile, write_profile_file
+    from tbm_rig_ros.model.profiles import Profile
+    from tbm_rig_ros.model.provenance import Kind
+    c0, how, source = _measured_clearance(args)
     print(f"adjusted clearance c0 = {c0 * 1e6:.3f} um ({'preload' if c0 < 0 else 'clearance'})")
     print(how)
     if args.out is not None:
-        source = f"measured: {measured} on {datetime.date.today().isoformat()} (tbm-rig calibrate clearance)"
         profile = ProfileFile(Profile.parse(args.base), source,
                               (Override("fit.adjusted_clearance_m", c0, None, Kind.ASSUMED, source),),
                               {"relation": how})

@@ -73,3 +73,17 @@ def test_the_verb_runs_as_a_module():
 def test_calibrate_without_what_prints_its_usage(capsys):
     assert main(["calibrate"]) == 2
     assert "thermal" in capsys.readouterr().out
+
+
+def test_calibrate_thermal_holds_a_measured_endplay_as_c0_and_writes_it(bag, tmp_path, capsys):
+    import math
+    out = tmp_path / "rig.yaml"
+    assert main(["calibrate", "thermal", str(bag), "--out", str(out), "--endplay-um", "50"]) == 0
+    printed = capsys.readouterr().out
+    c0_m = 50e-6 * math.tan(math.radians(13.5))            # e_a tan(alpha_m), Table 1's 13.5 deg
+    assert f"c0 = {c0_m * 1e6:.3f} um" in printed
+    profile = load_profile_file(out)
+    assert profile.values()["fit.adjusted_clearance_m"] == pytest.approx(c0_m, rel=1e-12)
+    [measured] = [o for o in profile.overrides if o.path == "fit.adjusted_clearance_m"]
+    assert measured.source.startswith("measured: endplay 50 um on ")
+    assert profile.values()["heat.heat_scale"] == pytest.approx(1.1, rel=0.05)   # the fit still recovers the truth
