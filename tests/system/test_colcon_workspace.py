@@ -41,8 +41,9 @@ BUILD_TIMEOUT_S = 900
 START_TIMEOUT_S = 120                          # several nodes importing numpy/scipy on 2 busy cores
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
 # Imports of the package that have no rosdep key of their own: they come with another key
-# (mcap's compressors with mcap-ros2-support's mcap) or are installed with pip (README).
-NO_ROSDEP_KEY = {"zlib_ng", "zstandard", "lz4", "foxglove"}
+# (mcap's compressors with mcap-ros2-support's mcap) or are installed with pip (README; SALib, the
+# sensitivity study's sampling, has no key in rosdistro's python.yaml).
+NO_ROSDEP_KEY = {"zlib_ng", "zstandard", "lz4", "foxglove", "SALib"}
 # Python imports → the rosdep key package.xml must name (rosdistro's rosdep/python.yaml).
 ROSDEP_KEYS = {"numpy": "python3-numpy", "scipy": "python3-scipy", "numba": "python3-numba",
                "yaml": "python3-yaml", "matplotlib": "python3-matplotlib", "mcap": "mcap-ros2-support",
