@@ -1,6 +1,7 @@
 """Shared fixtures: isolated ROS environments for tests that start nodes; the `ros` marker.
 
-Tiers: `pytest -m "not ros"` is the fast tier (no test that starts ROS); `pytest -m system` the
+Tiers: `pytest -m "not ros and not slow"` is the fast tier (no test that starts ROS, nor the one slow
+test marked `slow`); `pytest -m system` the
 real graphs of tests/system; plain `pytest` everything. Every test that starts ROS is marked `ros`
 here (`starts_ros`), and every other test runs where rcl cannot start (REFUSE_ROS)."""
 

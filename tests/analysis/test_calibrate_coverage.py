@@ -29,6 +29,8 @@ from tbm_rig_ros.analysis.recorded import RecordedRun, Series
 from tbm_rig_ros.model import OperatingPoint, RigModel, RigParameters
 from tbm_rig_ros.sensors import ThermoConfig, ThermoProbe
 
+pytestmark = pytest.mark.slow   # 20 thermal fits: 45-130 s; the full run holds it, the fast tier leaves it
+
 CASES = 20
 SIM_STEP_S = 1.0
 LOADS_N = (3000.0, 5000.0, 7000.0)
