@@ -101,15 +101,18 @@ def _points(name: str, points) -> np.ndarray:
 def count_distinct_points(points, tol: float) -> int:
     """Number of clusters of `points` (shape (n,) or (n, d)): a point within Euclidean distance
     `tol` (absolute, in the points' units) of an earlier cluster's first point joins it."""
-    pts = _points("points", points)
-    tolerance = checks.positive("tol", tol)
+    return len(_cluster_leaders(_points("points", points), checks.positive("tol", tol)))
+
+
+def _cluster_leaders(pts: np.ndarray, tol: float) -> np.ndarray:
+    """The first point of each cluster: a point farther than ``tol`` from every earlier leader leads one."""
     reps = np.empty_like(pts)
     n = 0
     for p in pts:
-        if n == 0 or np.min(np.sqrt(np.sum((reps[:n] - p) ** 2, axis=1))) > tolerance:
+        if n == 0 or np.min(np.sqrt(np.sum((reps[:n] - p) ** 2, axis=1))) > tol:
             reps[n] = p
             n += 1
-    return n
+    return reps[:n]
 
 
 REL_POINT_TOL = 1e-3
@@ -188,13 +191,8 @@ def is_cloud(section_points, *, scale: float | None = None) -> bool:
 
 def _revisits_in_order(pts: np.ndarray, tol: float, n_clusters: int) -> bool:
     """Each point's nearest cluster representative equals that of the point n_clusters later."""
-    reps = np.empty_like(pts)
-    n = 0
-    for p in pts:
-        if n == 0 or np.min(np.sqrt(np.sum((reps[:n] - p) ** 2, axis=1))) > tol:
-            reps[n] = p
-            n += 1
-    labels = np.argmin(np.linalg.norm(pts[:, None, :] - reps[None, :n, :], axis=2), axis=1)
+    reps = _cluster_leaders(pts, tol)
+    labels = np.argmin(np.linalg.norm(pts[:, None, :] - reps[None, :, :], axis=2), axis=1)
     same = labels[n_clusters:] == labels[:-n_clusters]
     return bool(np.mean(same) >= ORDER_FRACTION)
 

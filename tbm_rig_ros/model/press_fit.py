@@ -10,7 +10,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from .assembly import Assembly
+from .assembly import MAX_CLEARANCE_M, Assembly
 from .catalogue import BearingGeometry, Material
 from .errors import ModelInputError, require_in_range
 from .provenance import Kind, param
@@ -94,7 +94,7 @@ class FitParameters:
         "(Table 2); the fit's own preload is 4-8 kN at 25-35 um")
 
     def __post_init__(self) -> None:
-        require_in_range("adjusted_clearance_m", self.adjusted_clearance_m, -200e-6, 200e-6)
+        require_in_range("adjusted_clearance_m", self.adjusted_clearance_m, -MAX_CLEARANCE_M, MAX_CLEARANCE_M)
         require_in_range("shaft_bore_m", self.shaft_bore_m, 0.0, 0.1)
         if not isinstance(self.assembly, Assembly):
             raise ModelInputError(f"assembly must be one of {[a.name.lower() for a in Assembly]}, "

@@ -27,7 +27,7 @@ from .rig_vibration import NO_SAMPLES, RigVibration, Segment, segment
 from .parameters import OperatingPoint, RigParameters
 
 __all__ = ["BearingSnapshot", "BlockResult", "RigModel", "StateBlock", "SteadyPrediction",
-           "StepResult", "predict_steady", "steady_temperatures_c"]
+           "StepResult", "predict_steady", "steady_temperatures_c", "thermal_network"]
 
 CLEARANCE_QUANTUM_M = 1e-9
 """Clearance resolution of the cached pair equilibrium (the reported clearance is exact)."""
@@ -139,6 +139,11 @@ def _heat_w(op: OperatingPoint, params: RigParameters,
     return sources.total_w, heat_by_node(sources, params.heat)
 
 
+def thermal_network(params: RigParameters) -> ThermalNetwork:
+    """The rig's thermal network (its disc ring sized by the cutter radius)."""
+    return ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
+
+
 STEADY_MAX_ITERATIONS = 100
 STEADY_TOLERANCE_K = 1e-9
 
@@ -152,8 +157,7 @@ def steady_temperatures_c(op: OperatingPoint, params: RigParameters,
     loads -> heat -> steady temperatures) until the temperatures move less than
     STEADY_TOLERANCE_K (the loads are cached on a 1 nm clearance grid, so it settles exactly).
     """
-    if network is None:
-        network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
+    network = thermal_network(params) if network is None else network
     temps = np.full(len(Node), float(op.ambient_temperature_c))
     for _ in range(STEADY_MAX_ITERATIONS):
         loads = _quasi_static(op, params, temps, 0.0).roller_contact_loads_n
@@ -253,7 +257,7 @@ class RigModel:
         self.dynamics = dynamics and vibration
         self.vibration_model = RigVibration(params, self.dynamics) if vibration else None
         """The model's vibration and its state (None without vibration)."""
-        self._network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
+        self._network = thermal_network(params)
         self._temperatures_c = np.full(len(Node), float(initial_temperature_c))
         rate = Fraction(params.sample_rate_hz)
         self._rate_num, self._rate_den = rate.numerator, rate.denominator * _NS_PER_S
@@ -350,7 +354,7 @@ def predict_steady(op: OperatingPoint, params: RigParameters = RigParameters(),
     stream of a RigModel with the same parameters), at the steady bearing state.
     """
     require_in_range("vibration_duration_s", vibration_duration_s, 0.0, 600.0)
-    network = ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
+    network = thermal_network(params)
     steady, heat_total_w, heat_w = steady_temperatures_c(op, params, network)
     ambient = op.ambient_temperature_c
     cold = np.full(len(Node), ambient)

@@ -28,8 +28,8 @@ from tbm_rig_ros.rig_ranges import INTERFERENCE_INSTALLED_UM
 
 from .errors import ModelInputError, require_in_range
 from .parameters import OperatingPoint, RigParameters
-from .rig import steady_temperatures_c
-from .thermal import Node, ThermalNetwork
+from .rig import steady_temperatures_c, thermal_network
+from .thermal import Node
 from .thermal_displacement import thermal_displacement
 
 __all__ = [
@@ -173,12 +173,8 @@ def _operating_points(params: RigParameters, loads_n: Sequence[float], speed_rpm
                            interference_um=interference_um, ambient_temperature_c=ambient) for load in loads]
 
 
-def _network(params: RigParameters) -> ThermalNetwork:
-    return ThermalNetwork(params.geometry, params.material, params.thermal, params.cutter_radius_m)
-
-
 def _steady(params: RigParameters, ops: list[OperatingPoint]) -> tuple[np.ndarray, np.ndarray]:
-    network = _network(params)
+    network = thermal_network(params)
     states = [steady_temperatures_c(op, params, network) for op in ops]
     return np.array([temps for temps, _, _ in states]), np.array([total for _, total, _ in states])
 
@@ -207,7 +203,7 @@ def temperature_rise_vs_time(params: RigParameters, load_n: float, duration_s: f
     if abs(count * step - duration) > 1e-9 * max(duration, 1.0) or count > MAX_TIME_STEPS:
         raise ModelInputError(f"duration_s must be a whole number (<= {MAX_TIME_STEPS}) of step_s = {step:g} s, "
                               f"got {duration_s!r}")
-    network = _network(params)
+    network = thermal_network(params)
     heat = steady_temperatures_c(op, params, network)[2]
     ambient = op.ambient_temperature_c
     cold = np.full(len(Node), ambient)

@@ -55,10 +55,9 @@ def assembly_dynamics(profile: str = "physical") -> list[dict]:
     import dataclasses
 
     from tbm_rig_ros.model.assembly import Assembly
-    from tbm_rig_ros.model.dynamics.system import DynamicsConfig
-    from tbm_rig_ros.paper.headline import vibration_quantities
+    from tbm_rig_ros.paper.headline import default_damping_ratio, vibration_quantities
     base = profile_parameters(profile)
-    damping = DynamicsConfig.__dataclass_fields__["bearing_damping_ratio"].default
+    damping = default_damping_ratio()
     rows = []
     for option in Assembly:
         params = dataclasses.replace(base, fit=dataclasses.replace(base.fit, assembly=option))

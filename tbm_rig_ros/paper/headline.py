@@ -20,6 +20,7 @@ ratio (an input of the dynamics, not of ``RigParameters``) and return name -> va
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import tbm_rig_ros.analysis.hold_signals as hs
@@ -36,7 +37,8 @@ from tbm_rig_ros.paper.errors import PaperError
 from tbm_rig_ros.paper.model_figures import FIG15_16_INTERFERENCE_UM
 from tbm_rig_ros.paper.published import PAPER_FIG7_LOAD_N, PAPER_FIG7_N_PER_M, PAPER_THERMAL
 
-__all__ = ["CHEAP", "HEADLINE_LOADS_N", "VIBRATION", "Quantity", "cheap_quantities", "vibration_quantities"]
+__all__ = ["CHEAP", "HEADLINE_LOADS_N", "VIBRATION", "Quantity", "cheap_quantities", "default_damping_ratio",
+           "vibration_quantities"]
 
 HEADLINE_LOADS_N = (PAPER_THERMAL.low_load_n, 5000.0, PAPER_THERMAL.high_load_n)
 DYNAMIC_LOAD_N, DYNAMIC_UM = 5000.0, FIG15_16_INTERFERENCE_UM[0]
@@ -108,6 +110,11 @@ def cheap_quantities(params: RigParameters, damping_ratio: float, ambient_c: flo
     out["roller_time_to_95_min"] = temperature_rise_vs_time(params, 5000.0, ambient_c=room).time_to_steady_s / 60.0
     out["exponent_per_s"] = bearing_exponent_linearised(_config(params, damping_ratio))
     return out
+
+
+def default_damping_ratio() -> float:
+    """The dynamics' bearing damping ratio when none is given (``DynamicsConfig``'s default)."""
+    return float(next(f.default for f in dataclasses.fields(DynamicsConfig) if f.name == "bearing_damping_ratio"))
 
 
 def _config(params: RigParameters, damping_ratio: float, interference_um: float = DYNAMIC_UM) -> DynamicsConfig:

@@ -83,9 +83,6 @@ class QuantityBand:
     indices: dict[str, dict[str, float]]
     dominant: tuple[str, ...]   # the inputs that dominate it, strongest first
 
-    def holds_sign(self) -> str:
-        """'positive', 'negative' or 'both' over the samples."""
-        return "positive" if self.low > 0 else "negative" if self.high < 0 else "both"
 
 
 @dataclass(frozen=True)
@@ -111,8 +108,7 @@ def _damping_input() -> AssumedInput:
     prov = provenance_of(DynamicsConfig, "bearing_damping_ratio")
     if prov is None or prov.plausible is None:
         raise PaperError("DynamicsConfig.bearing_damping_ratio has no plausible range")
-    default = DynamicsConfig.__dataclass_fields__["bearing_damping_ratio"].default
-    return AssumedInput(DAMPING_PATH, float(default), *prov.plausible, prov.why)  # type: ignore[arg-type]
+    return AssumedInput(DAMPING_PATH, headline.default_damping_ratio(), *prov.plausible, prov.why)
 
 
 def design_inputs(params: RigParameters) -> dict[str, list[AssumedInput]]:
@@ -216,9 +212,10 @@ def _finite(value: float) -> float:
     return v if math.isfinite(v) else 0.0
 
 
-def cache_key(profile: str, params: RigParameters, design: Design) -> dict[str, Any]:
-    """What the cached result depends on: the parameters, the ranges, the design and the code."""
-    inputs = design_inputs(params)
+def cache_key(profile: str, params: RigParameters, design: Design,
+              inputs: dict[str, list[AssumedInput]]) -> dict[str, Any]:
+    """What the cached result depends on: the parameters, the ranges (``design_inputs``), the design
+    and the code."""
     return {"kind": CACHE_KIND, "profile": profile, "model": model_hash(params, "dynamics"),
             "inputs": {k: [[i.path, i.low, i.high] for i in v] for k, v in inputs.items()},
             "design": {k: v for k, v in asdict(design).items() if k != "workers"},
@@ -230,12 +227,12 @@ def sensitivity(profile: str = "physical", design: Design = Design(), use_cache:
     """The headline quantities' bands and dominant inputs for ``profile`` (cached unless told not to)."""
     say = progress or (lambda _m: None)
     params = profile_parameters(profile)
-    key = cache_key(profile, params, design)
+    inputs = design_inputs(params)
+    key = cache_key(profile, params, design, inputs)
     if use_cache:
         hit = result_cache.load(key)
         if hit is not None:
             return _from_json(hit, cached=True)
-    inputs = design_inputs(params)
     start = time.perf_counter()
     with WorkerPool(design.workers) as pool:
         say(f"Sobol': {len(inputs['cheap'])} inputs, {design.sobol_n * (len(inputs['cheap']) + 2)} samples")
