@@ -116,14 +116,18 @@ def test_in_a_namespace_every_rig_topic_moves_with_the_node(ros_env, ros_probe) 
             return None
         return found
 
+    last: list[dict] = []      # the graph as the condition saw it complete (a second query may catch it mid-update)
     with Launcher(graph, sink=io.StringIO()) as launcher:
         launcher.start()
         def complete() -> bool:
             found = seen()
-            return found is not None and all(len(found[n][0]) >= len(want[n][0]) and
-                                             len(found[n][1]) >= len(want[n][1]) for n in want)
+            if found is None or not all(len(found[n][0]) >= len(want[n][0]) and
+                                        len(found[n][1]) >= len(want[n][1]) for n in want):
+                return False
+            last[:] = [found]
+            return True
         wait_until(complete, 60, "every namespaced node's publishers and subscriptions", spin)
-        found = seen()
+    [found] = last
     for name, (pubs, reads) in want.items():
         published, subscribed = found[name]
         assert published == pubs, name
