@@ -217,6 +217,15 @@ PLC = "tbm_rig_ros.nodes.plc"
 DH5980 = "tbm_rig_ros.nodes.dh5980"
 THERMO = "tbm_rig_ros.nodes.thermo"
 RECORDER = "tbm_rig_ros.nodes.recorder"
+GROUP = "tbm_rig_ros.nodes.group"
+"""The process of a group of nodes (a graph's ``group:``), started as
+``python -m GROUP NAME --node LABEL MODULE --ros-args ... --node ...``: one executor for all."""
+GROUP_MEMBER_FLAG = "--node"
+GROUP_MEMBER_LINE = "[node {label}] "
+"""Starts a line a member of a group printed itself (not by its logger): the launcher shows it as
+that node's."""
+GROUP_EXIT_MARKER = "[group exit codes]"
+"""Starts a group process's last line: the JSON {node label: exit code} of its members."""
 
 NOTHING_TO_PROCESS = "nothing to process until it arrives"
 _T = TOPICS

@@ -92,6 +92,8 @@ THIRD_PARTY: dict[str, set[str]] = {
 DYNAMIC_IMPORTS: dict[str, str] = {
     "tbm_rig_ros.nodes.runtime": "message_class(): the ROS message class of a type named at run time "
                                  "('pkg/msg/Type' from a graph, a bag or the bridge)",
+    "tbm_rig_ros.nodes.group": "member(): a group's member modules, named on its command line by the "
+                                "launcher (a graph's nodes of one group: `launch.command.group_command`)",
     "tbm_rig_ros.cli": "_parser(): each verb's module tbm_rig_ros.cli.<verb> from VERBS (checked as an "
                        "import of tbm_rig_ros.cli.*)",
 }

@@ -32,6 +32,9 @@ def register(sub) -> argparse.ArgumentParser:
                      help="the PLC ticks up to N simulator steps ahead of /clock (default 32; 0 = "
                           "lockstep, one round trip per step): the same bags, and an interlock "
                           "acts within N + 1 steps of rig time")
+    exp.add_argument("--separate-processes", action="store_true",
+                     help="every node in a process of its own (default: the rig's nodes share one "
+                          "process and executor; the recorder has its own; the same bags)")
     exp.set_defaults(func=run)
     return exp
 
@@ -48,7 +51,8 @@ def run(args) -> int:
     try:
         with _live_bar(program) as progress:
             result = run_experiment(args.out, program, args.graph, timeout_s=args.timeout_s,
-                                    profile=Profile(args.profile), progress=progress, lead_ticks=lead_ticks)
+                                    profile=Profile(args.profile), progress=progress, lead_ticks=lead_ticks,
+                                    grouped=not args.separate_processes)
     except Exception as exc:
         code = exit_code(exc)
         if code is None:
@@ -83,7 +87,8 @@ def _paper(args) -> int:
     started = time.monotonic()
     # a failed run is an ExperimentError naming the run and its log: cli.main reports it
     results = run_paper(out, tuple(r.strip() for r in args.runs.split(",") if r.strip()), args.scale,
-                        Profile(args.profile), timeout_s=args.timeout_s, lead_ticks=_lead_ticks(args))
+                        Profile(args.profile), timeout_s=args.timeout_s, lead_ticks=_lead_ticks(args),
+                        grouped=not args.separate_processes)
     code = paper_report([r.bag_path for r in results], out)
     print(f"[paper] done in {time.monotonic() - started:.1f} s wall; report: {out / 'report.html'}")
     return code

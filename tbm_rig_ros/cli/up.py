@@ -24,6 +24,9 @@ def register(sub) -> argparse.ArgumentParser:
     up.add_argument("--rigs", type=int, default=None, metavar="N",
                     help="N rigs, each in its namespace /cutter_01 ... (nodes cutter_01/plc ...), "
                          "one recorder for all; on the wall clock")
+    up.add_argument("--separate-processes", action="store_true",
+                    help="with --rigs: every node in a process of its own (default: each rig's "
+                         "nodes share one process, `launch.groups`)")
     up.add_argument("--wall-clock", action="store_true",
                     help="run on the wall clock (HIL pacing) even with no node left out")
     up.set_defaults(func=run)
@@ -55,12 +58,16 @@ def prepare(graph, args):
     """The graph to start and the lines saying what changed, from `--rigs`, `--only`,
     `--without` and `--wall-clock`."""
     from tbm_rig_ros.launch import hardware_in_the_loop, many_rigs, split_graph, wall_clock
+    from tbm_rig_ros.launch.groups import rig_groups
     lines = []
     if args.rigs is not None:
         graph = many_rigs(graph, args.rigs)
+        graph = graph if args.separate_processes else rig_groups(graph)
         spaces = sorted({node.namespace for node in graph.nodes if node.namespace})
         lines = [f"{args.rigs} rigs in {spaces[0]}" + (f" … {spaces[-1]}" if len(spaces) > 1 else "")
-                 + "; wall clock (each simulator paced at real-time factor 1, no /clock)"]
+                 + "; wall clock (each simulator paced at real-time factor 1, no /clock); "
+                 + ("every node its own process" if args.separate_processes
+                    else "one process per rig")]
     if args.only and args.without:
         raise UsageError("--only and --without exclude each other: --only names the nodes that run "
                          "here (the rest run on other hosts), --without the nodes a device replaces")

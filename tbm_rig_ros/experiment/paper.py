@@ -50,9 +50,11 @@ def paper_programs(runs: tuple[str, ...] = RUNS, scale: float = 1.0) -> dict[str
 
 def run_paper(out_dir: Path, runs: tuple[str, ...] = RUNS, scale: float = 1.0,
               profile: Profile = Profile.PHYSICAL, out: TextIO = sys.stdout,
-              timeout_s: float = 1800.0, lead_ticks: int = PLC_LEAD_TICKS) -> list[RunResult]:
+              timeout_s: float = 1800.0, lead_ticks: int = PLC_LEAD_TICKS,
+              grouped: bool = True) -> list[RunResult]:
     """Run the selected programmes one after the other; return where their bags are. On a
-    terminal `out` shows a live bar per run (`progress.LiveBar`), else a line every few seconds."""
+    terminal `out` shows a live bar per run (`progress.LiveBar`), else a line every few seconds.
+    `grouped`: the rig's nodes in one process (`launch.groups`); else each in its own."""
     programs = paper_programs(runs, scale)
     total_rig_s = sum(p.duration_s for p in programs.values())
     print(f"[paper] {len(programs)} run(s), {total_rig_s / 3600:.2f} h of rig time: "
@@ -64,7 +66,8 @@ def run_paper(out_dir: Path, runs: tuple[str, ...] = RUNS, scale: float = 1.0,
             label = f"run {index + 1}/{len(programs)} {name}"
             progress = bar.run(label, program) if isinstance(bar, LiveBar) \
                 else _progress_printer(label, program, started, out)
-            result = _run_one(Path(out_dir) / name, name, program, progress, timeout_s, profile, lead_ticks)
+            result = _run_one(Path(out_dir) / name, name, program, progress, timeout_s, profile, lead_ticks,
+                              grouped)
             results.append(result)
             print(f"[paper] {name}: {program.duration_s / 3600:.2f} h of rig time in {result.wall_s:.1f} s wall "
                   f"(×{program.duration_s / result.wall_s:.0f}); bag {result.bag_path}", file=out, flush=True)
@@ -72,14 +75,15 @@ def run_paper(out_dir: Path, runs: tuple[str, ...] = RUNS, scale: float = 1.0,
 
 
 def _run_one(run_dir: Path, name: str, program: Program, progress, timeout_s: float, profile: Profile,
-             lead_ticks: int) -> RunResult:
+             lead_ticks: int, grouped: bool) -> RunResult:
     """One programme in a graph of its own, node output to `run_dir/graph.log`."""
     run_dir.mkdir(parents=True, exist_ok=True)
     log_path = run_dir / "graph.log"
     try:
         with log_path.open("w", encoding="utf-8") as log:
             result = run_experiment(run_dir, program, sink=log, timeout_s=timeout_s, profile=profile,
-                                    progress=progress, step_s=STEP_S, lead_ticks=lead_ticks)
+                                    progress=progress, step_s=STEP_S, lead_ticks=lead_ticks,
+                                    grouped=grouped)
     except (ExperimentError, LaunchError) as exc:   # the conductor's too: a ConductorError
         raise ExperimentError(f"run '{name}': {exc} (node output: {log_path})") from None
     return RunResult(name, program, result.bag_path, result.wall_s)

@@ -21,6 +21,7 @@ from typing import Any, Callable, TextIO
 from tbm_rig_ros import contract
 from tbm_rig_ros.experiment.errors import ConductorError, ExperimentError
 from tbm_rig_ros.launch.graph import GraphSpec, load_graph
+from tbm_rig_ros.launch.groups import RECORDER_IN_GROUP, rig_groups, separate_processes
 from tbm_rig_ros.launch.launcher import Launcher
 from tbm_rig_ros.launch.run import failed_recorders
 from tbm_rig_ros.launch.split import start_gate
@@ -152,12 +153,15 @@ def run_experiment(out_dir: Path, program_path: Path | Program | None = None,
                    graph_path: Path | None = None, sink: TextIO | None = None,
                    timeout_s: float = 600.0, profile: Profile = Profile.PHYSICAL,
                    progress: Progress | None = None, step_s: float | None = None,
-                   lead_ticks: int = PLC_LEAD_TICKS) -> ExperimentResult:
+                   lead_ticks: int = PLC_LEAD_TICKS, grouped: bool = True,
+                   recorder_in_group: bool = RECORDER_IN_GROUP) -> ExperimentResult:
     """Run one program (a YAML path or a parsed `Program`) through the graph; the bag lands in
     `out_dir/bag`. `progress(rig_s, plc_state)` is called as the run advances (default: a line
     to `sink` every tenth of the program). `step_s`: the simulator's step (vibration block
     length) instead of the graph's, unless the run is thermal-only. `lead_ticks`: how many steps
-    the PLC ticks ahead of the simulator (`plc.lead`; 0 = lockstep)."""
+    the PLC ticks ahead of the simulator (`plc.lead`; 0 = lockstep). `grouped`: the rig's nodes
+    share one process (`launch.groups`; `recorder_in_group`: the recorder too), else each node
+    runs in its own; the bags are the same."""
     program = program_path if isinstance(program_path, Program) else load_program(program_path or DEFAULT_PROGRAM)
     bag_path = Path(out_dir) / "bag"
     if bag_path.exists():
@@ -167,6 +171,7 @@ def run_experiment(out_dir: Path, program_path: Path | Program | None = None,
     if step_s is not None:
         graph = graph.with_parameters("bearing_sim", {"step_sec": step_s})
     graph = isolated(prepare_graph(graph, bag_path, program, profile, lead_ticks))
+    graph = rig_groups(graph, recorder_in_group) if grouped else separate_processes(graph)
     start = time.monotonic()
     with Launcher(graph, sink=sink) as launcher:
         launcher.start()

@@ -19,6 +19,7 @@ dataclasses; nothing here starts a process (``command.node_command`` turns a nod
         respawn: false                    # restart when it exits (needs required: false)
         respawn_delay_s: 1.0
         env: {}
+        group: rig                        # one process for every node of the group (`launch.groups`)
 
 Note that YAML reads ``1e3`` as a string; write ``1.0e3`` or ``1000.0`` for a double.
 """
@@ -64,6 +65,9 @@ class NodeSpec:
     respawn: bool = False
     respawn_delay_s: float = 1.0
     env: dict[str, str] = field(default_factory=dict)
+    group: str | None = None
+    """The process group the node runs in: every node of a group shares one process and one
+    executor, as in a component container (`launch.groups`); None: a process of its own."""
 
     def __post_init__(self) -> None:
         if isinstance(self.executable, list):
@@ -103,6 +107,15 @@ class GraphSpec:
     def node_names(self) -> tuple[str, ...]:
         """The nodes' labels (`NodeSpec.label`): their names, namespaced where they have one."""
         return tuple(node.label for node in self.nodes)
+
+    @property
+    def groups(self) -> dict[str, tuple[NodeSpec, ...]]:
+        """{group name: its nodes, in the graph's order}, for the nodes that are in a group."""
+        groups: dict[str, tuple[NodeSpec, ...]] = {}
+        for node in self.nodes:
+            if node.group is not None:
+                groups[node.group] = groups.get(node.group, ()) + (node,)
+        return groups
 
     def node(self, name: str) -> NodeSpec:
         """The node labelled ``name``; ``GraphError`` listing the valid labels otherwise."""
@@ -315,6 +328,23 @@ def _validate_options(spec: NodeSpec) -> None:
         raise _fail(spec, "respawn_delay_s", f"expected seconds in [0, 3600), got {delay!r}")
     if spec.respawn and spec.required:
         raise _fail(spec, "respawn", "a respawning node never fails the graph; set required: false")
+    _validate_group(spec)
+
+
+def _validate_group(spec: NodeSpec) -> None:
+    """A group's name is a ROS-style name; only a module node can join one, and not to respawn
+    alone (its process is the group's)."""
+    if spec.group is None:
+        return
+    reason = check_name(spec.group, "group")
+    if reason:
+        raise _fail(spec, "group", reason)
+    if spec.module is None:
+        raise _fail(spec, "group", "only a node given by 'module' can share a group's process; "
+                                   f"{spec.executable!r} runs in a process of its own")
+    if spec.respawn:
+        raise _fail(spec, "respawn", f"a node of group {spec.group!r} shares the group's process "
+                                     "and cannot respawn alone; leave it out of the group")
 
 
 def _validate_graph(graph: GraphSpec) -> None:
@@ -331,6 +361,23 @@ def _validate_graph(graph: GraphSpec) -> None:
     _validate_parameters(f"graph {graph.name!r}", graph.parameters)
     _validate_env(f"graph {graph.name!r}", graph.env)
     _validate_domain(graph)
+    _validate_groups(graph)
+
+
+def _validate_groups(graph: GraphSpec) -> None:
+    """A group's name is not also a node's label (both name output lines), and its nodes agree
+    on the environment they share."""
+    labels = set(graph.node_names)
+    for name, members in graph.groups.items():
+        if name in labels:
+            raise GraphError(f"graph {graph.name!r}: group {name!r} has the label of a node; "
+                             "give the group another name")
+        envs = {tuple(sorted(m.env.items())) for m in members}
+        if len(envs) > 1:
+            raise GraphError(f"graph {graph.name!r}: the nodes of group {name!r} ("
+                             + ", ".join(m.label for m in members) + ") share one process and "
+                             "so one environment, but their 'env' differ: " +
+                             "; ".join(f"{m.label}: {dict(m.env)}" for m in members))
 
 
 def _validate_domain(graph: GraphSpec) -> None:

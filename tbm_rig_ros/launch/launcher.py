@@ -15,10 +15,19 @@ goes to every node at once: the ordered end of a run (`transport.end_of_run`) is
 nodes, and bounded below the SIGINT grace.
 
 In a graph with a recorder every publishing node gets its start gate (`launch.gates`).
+
+A group of nodes (``group:`` in the graph) is one process (`nodes.group`), supervised like one
+node: it is required if any of its nodes is, and never respawns. Every name the launcher takes
+(``poll``, ``output``, ``pid``, ``stop``) is still a node's label; the answer is its group's
+process, its own output lines (routed by the logger name rcutils prints) and its own exit code
+(the group's last line, `contract.GROUP_EXIT_MARKER`). Stopping one node of a group stops the
+group.
 """
 from __future__ import annotations
 
+import json
 import os
+import re
 import signal
 import sys
 import threading
@@ -30,7 +39,9 @@ from functools import partial
 from types import TracebackType
 from typing import TextIO
 
-from .command import node_command
+from tbm_rig_ros import contract
+
+from .command import group_command, node_command
 from .errors import LaunchError, NodeStartError
 from .gates import with_start_gates
 from .graph import GraphSpec, NodeSpec
@@ -59,14 +70,55 @@ class _Stage:
     grace_s: float
 
 
-class _Node:
-    """Supervision state of one node across its incarnations; guarded by the launcher's lock."""
+@dataclass(frozen=True)
+class _UnitSpec:
+    """What the launcher starts as one process: a node, or a group of nodes."""
 
-    def __init__(self, spec: NodeSpec, argv: list[str], env: dict[str, str]) -> None:
+    label: str
+    members: tuple[NodeSpec, ...]
+    group: bool = False
+
+    @property
+    def required(self) -> bool:
+        return any(m.required for m in self.members)
+
+    @property
+    def respawn(self) -> bool:
+        return not self.group and self.members[0].respawn
+
+    @property
+    def respawn_delay_s(self) -> float:
+        return self.members[0].respawn_delay_s
+
+    @property
+    def kind(self) -> str:
+        return "group" if self.group else "node"
+
+
+def units(graph: GraphSpec) -> list[_UnitSpec]:
+    """The graph's processes, in the order of their first node: a node alone, or its group."""
+    result: list[_UnitSpec] = []
+    groups = graph.groups
+    for spec in graph.nodes:
+        if spec.group is None:
+            result.append(_UnitSpec(spec.label, (spec,)))
+        elif spec is groups[spec.group][0]:
+            result.append(_UnitSpec(spec.group, groups[spec.group], group=True))
+    return result
+
+
+class _Node:
+    """Supervision state of one process (a node or a group) across its incarnations; guarded by
+    the launcher's lock."""
+
+    def __init__(self, spec: _UnitSpec, argv: list[str], env: dict[str, str]) -> None:
         self.spec = spec
         self.argv = argv
         self.env = env
-        self.tail = Tail(OUTPUT_LINES)
+        self.tails = {label: Tail(OUTPUT_LINES) for label in (spec.label, *(m.label for m in spec.members))}
+        self.loggers = sorted(((m.label.replace("/", "."), m.label) for m in spec.members),
+                              key=lambda pair: -len(pair[0]))  # the longest logger prefix first
+        self.member_codes: dict[str, int] = {}
         self.process: NodeProcess | None = None
         self.processes: list[NodeProcess] = []  # incarnations whose threads may still run
         self.running = False
@@ -74,6 +126,12 @@ class _Node:
         self.stopping = False  # we asked it to stop: its exit is neither failure nor respawned
         self.signal_level = -1  # highest stage signalled to the current incarnation
         self.respawn_timer: threading.Timer | None = None
+
+
+def unit_command(unit: _UnitSpec, graph: GraphSpec) -> list[str]:
+    if unit.group:
+        return group_command(unit.label, unit.members, graph.parameters)
+    return node_command(unit.members[0], graph.parameters)
 
 
 def node_env(
@@ -108,13 +166,15 @@ class Launcher:
             if not 0 <= value < float("inf"):
                 raise ValueError(f"{arg} must be a finite number of seconds >= 0, got {value!r}")
         self.graph = graph
-        self._sink = PrefixedSink(sys.stdout if sink is None else sink, graph.node_names)
+        self._sink = PrefixedSink(sys.stdout if sink is None else sink,
+                                  (*graph.node_names, *graph.groups))
         base = dict(os.environ if env is None else env)
         self._nodes = {
-            spec.label: _Node(spec, node_command(spec, graph.parameters),
-                             node_env(base, graph, spec, self._sink.colour))
-            for spec in graph.nodes
+            unit.label: _Node(unit, unit_command(unit, graph),
+                              node_env(base, graph, unit.members[0], self._sink.colour))
+            for unit in units(graph)
         }
+        self._unit_of = {m.label: unit for unit in self._nodes.values() for m in unit.spec.members}
         self._stages = (
             _Stage(signal.SIGINT, sigint_grace_s),
             _Stage(signal.SIGTERM, sigterm_grace_s),
@@ -221,9 +281,11 @@ class Launcher:
         return self._failure
 
     def poll(self) -> dict[str, int | None]:
-        """Exit code of each node's latest incarnation; ``None`` while running or not started."""
+        """Exit code of each node's latest incarnation; ``None`` while running or not started.
+        A node of a group: its own code as the group reported it, else the group's."""
         with self._cond:
-            return {n: (None if s.running else s.returncode) for n, s in self._nodes.items()}
+            return {label: (None if unit.running else unit.member_codes.get(label, unit.returncode))
+                    for label, unit in self._unit_of.items()}
 
     @property
     def returncodes(self) -> dict[str, int | None]:
@@ -231,7 +293,8 @@ class Launcher:
         return self.poll()
 
     def pid(self, name: str) -> int | None:
-        """Pid of the node's latest incarnation (also its process-group id)."""
+        """Pid of the node's latest incarnation (its group's, in a group; also the process-group
+        id)."""
         node = self._node(name)
         return None if node.process is None else node.process.pid
 
@@ -240,16 +303,18 @@ class Launcher:
         return list(self._node(name).argv)
 
     def output(self, name: str) -> list[str]:
-        """The last lines the node printed (all incarnations), without prefix."""
-        return self._node(name).tail.lines()
+        """The last lines the node (or group) printed (all incarnations), without prefix; a node
+        of a group: the lines its loggers printed."""
+        return self._node(name).tails[name].lines()
 
     # -- internals (methods that need the lock say so) ---------------------------------------
 
     def _node(self, name: str) -> _Node:
+        """The process of the node labelled ``name`` (or of the group ``name``)."""
         try:
-            return self._nodes[name]
+            return self._unit_of.get(name) or self._nodes[name]
         except KeyError:
-            names = ", ".join(map(repr, self._nodes)) or "(none)"
+            names = ", ".join(map(repr, (*self._unit_of, *self.graph.groups))) or "(none)"
             message = f"graph {self.graph.name!r} has no node {name!r}; nodes: {names}"
             raise KeyError(message) from None
 
@@ -275,22 +340,27 @@ class Launcher:
         process.start()
         node.processes = [p for p in node.processes if not p.join(0)] + [process]
         node.process, node.running, node.returncode, node.signal_level = process, True, None, -1
-        self._say(f"node {name!r} started (pid {process.pid})")
+        node.member_codes = {}
+        members = f": nodes {', '.join(repr(m.label) for m in node.spec.members)}" if node.spec.group else ""
+        self._say(f"{node.spec.kind} {name!r} started (pid {process.pid}){members}")
 
     def _on_line(self, node: _Node, line: str) -> None:
-        node.tail.append(line)
-        self._sink.write(node.spec.label, line)
+        routed = _route(node, line) if node.spec.group else (node.spec.label, line)
+        if routed is not None:
+            label, text = routed
+            node.tails[label].append(text)
+            self._sink.write(label, text)
 
     def _on_exit(self, node: _Node, _process: NodeProcess, returncode: int) -> None:
         name, spec = node.spec.label, node.spec
         with self._cond:
             node.running, node.returncode = False, returncode
             self._cond.notify_all()
-            exited = f"node {name!r} exited (exit code {returncode})"
+            exited = f"{spec.kind} {name!r} exited (exit code {returncode})"
             if self._phase is not Phase.RUNNING or node.stopping:
                 self._say(exited)
             elif spec.required and returncode != 0:
-                self._failure = f"required node {name!r} died (exit code {returncode})"
+                self._failure = f"required {spec.kind} {name!r} died (exit code {returncode}{_failed_members(node)})"
                 self._say(f"{self._failure}; shutting down")
                 self._begin_shutdown()
             elif spec.respawn:
@@ -398,6 +468,39 @@ class Launcher:
         deadline = time.monotonic() + JOIN_TIMEOUT_S
         for process in processes:
             process.join(max(0.0, deadline - time.monotonic()))
+
+
+def _route(node: _Node, line: str) -> tuple[str, str] | None:
+    """The label a group's output line belongs to, and the line: the member whose logger printed
+    it (rcutils' ``[SEVERITY] [time] [logger.name]: message``) or who marked it
+    (`contract.GROUP_MEMBER_LINE`, the mark taken off), else the group; None for the group's exit
+    codes (`contract.GROUP_EXIT_MARKER`), which it records instead."""
+    if line.startswith(contract.GROUP_EXIT_MARKER):
+        try:
+            codes = json.loads(line[len(contract.GROUP_EXIT_MARKER):])
+            node.member_codes = {str(k): int(v) for k, v in codes.items()}
+            return None
+        except (ValueError, AttributeError, TypeError):
+            return node.spec.label, line
+    marked = _MEMBER_LINE.match(line)
+    if marked and marked.group(1) in node.tails:
+        return marked.group(1), line[marked.end():]
+    match = _LOG_LINE.match(line)
+    if match:
+        logger = match.group(1)
+        for prefix, label in node.loggers:
+            if logger == prefix or logger.startswith(prefix + "."):
+                return label, line
+    return node.spec.label, line
+
+
+_MEMBER_LINE = re.compile(re.escape(contract.GROUP_MEMBER_LINE).replace(r"\{label\}", "([^\\]]+)"))
+_LOG_LINE = re.compile(r"\[[A-Z]+\] \[[0-9.]+\] \[([^\]]+)\]")
+
+
+def _failed_members(node: _Node) -> str:
+    failed = [f"{label!r} {code}" for label, code in node.member_codes.items() if code]
+    return f"; failed: {', '.join(failed)}" if failed else ""
 
 
 def _stage_over(nodes: list[_Node], requested: Callable[[], int], level: int) -> bool:

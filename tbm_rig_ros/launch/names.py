@@ -10,6 +10,7 @@ _RULES = {
     "namespace": (re.compile(rf"(/{_TOKEN})+\Z"), "'/'-separated tokens of letters, digits, '_'"),
     "module": (re.compile(rf"{_TOKEN}(\.{_TOKEN})*\Z"), "a dotted Python module name"),
     "parameter": (re.compile(r"[A-Za-z_][A-Za-z0-9_./-]*\Z"), "letters, digits and '_./-'"),
+    "group": (re.compile(rf"{_TOKEN}(/{_TOKEN})*\Z"), "'/'-separated tokens of letters, digits, '_'"),
     "env": (re.compile(rf"{_TOKEN}\Z"), "letters, digits and '_', not starting with a digit"),
 }
 

@@ -13,6 +13,11 @@ import threading
 from collections.abc import Callable, Mapping, Sequence
 
 
+OUTPUT_DRAIN_S = 2.0
+"""How long the exit waits for the reader to pass on the last lines (only a grandchild that left
+the process group can hold the pipe open longer)."""
+
+
 class NodeProcess:
     """Start with ``start()``; ``on_line`` gets each output line, ``on_exit`` the return code."""
 
@@ -84,6 +89,7 @@ class NodeProcess:
         with self._lock:
             _killpg(popen.pid, signal.SIGKILL)  # leftovers of the group must not outlive the node
             returncode = popen.wait()
+        self._threads[0].join(OUTPUT_DRAIN_S)  # its last lines first (a group's exit codes)
         self._on_exit(self, returncode)
 
 

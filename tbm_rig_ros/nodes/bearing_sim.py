@@ -97,8 +97,8 @@ CLOCK_REPEAT_SEC = CLOCK_REPEAT_S  # wall time after which an unanswered /clock 
 
 
 class BearingSimNode(Node):
-    def __init__(self) -> None:
-        super().__init__("bearing_sim")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("bearing_sim", cli_args=cli_args)
         p = self.params = Parameters(self, SPECS)
         self.publications = Publications(self)
         self.step_ns = round(p["step_sec"] * 1e9)
@@ -301,6 +301,8 @@ def _float32(samples: np.ndarray) -> array.array:
     # assigning a numpy array to a float32[] field copies element by element (~100x slower)
     return array.array("f", np.asarray(samples, dtype=np.float32).tobytes())
 
+
+NODE_CLASS = BearingSimNode  # a group's member (`nodes.group`): made with its own cli_args
 
 def main(args: list[str] | None = None) -> int:
     return run_node(BearingSimNode, args)

@@ -83,8 +83,8 @@ class _Listener:
 
 
 class BridgeNode(Node):
-    def __init__(self) -> None:
-        super().__init__("bridge")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("bridge", cli_args=cli_args)
         p = self.params = Parameters(self, SPECS)
         self.topics = rules.TopicFilter.of(p["topics"], RIG_TOPICS)
         self.sdk_context = foxglove.Context()
@@ -192,6 +192,9 @@ class BridgeNode(Node):
         print(f"bridge stopped; messages forwarded: {counts}", flush=True)
         return 0
 
+
+NODE_CLASS = BridgeNode  # a group's member (`nodes.group`): made with its own cli_args
+EXECUTOR = SingleThreadedExecutor
 
 def main(args: list[str] | None = None) -> int:
     return run_node(BridgeNode, args, executor_factory=SingleThreadedExecutor)

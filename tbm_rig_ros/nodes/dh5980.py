@@ -48,8 +48,8 @@ SPECS = [
 
 
 class Dh5980Node(Node):
-    def __init__(self) -> None:
-        super().__init__("dh5980")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("dh5980", cli_args=cli_args)
         self.params = p = Parameters(self, SPECS)
         self.publications = Publications(self)
         self.field = CHANNELS[p["channel"]]
@@ -98,6 +98,8 @@ class Dh5980Node(Node):
         out.samples_mps2 = array.array("f", samples.astype(np.float32).tobytes())
         self.pub.publish(out)
 
+
+NODE_CLASS = Dh5980Node  # a group's member (`nodes.group`): made with its own cli_args
 
 def main(args: list[str] | None = None) -> int:
     return run_node(Dh5980Node, args)

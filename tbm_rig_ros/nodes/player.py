@@ -72,8 +72,8 @@ SPECS = [
 
 
 class PlayerNode(Node):
-    def __init__(self) -> None:
-        super().__init__("player")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("player", cli_args=cli_args)
         p = self.params = Parameters(self, SPECS)
         if not p["bag"]:
             raise SystemExit("player: parameter 'bag' (bag directory) is required")
@@ -231,6 +231,8 @@ def _duration(seconds: float):
     from rclpy.duration import Duration
     return Duration(nanoseconds=round(seconds * 1e9))
 
+
+NODE_CLASS = PlayerNode  # a group's member (`nodes.group`): made with its own cli_args
 
 def main(args: list[str] | None = None) -> int:
     return run_node(PlayerNode, args)

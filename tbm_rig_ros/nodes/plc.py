@@ -97,8 +97,8 @@ def _specs() -> list[ParamSpec]:
 
 
 class PlcNode(Node):
-    def __init__(self) -> None:
-        super().__init__("plc")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("plc", cli_args=cli_args)
         self.params = Parameters(self, _specs(), on_change=self._param_changed)
         self.publications = Publications(self)
         p = self.params
@@ -324,6 +324,8 @@ def to_message(snap: PlcSnapshot, sequence: int) -> PlcState:
         setattr(msg, field, getattr(snap, field))
     return msg
 
+
+NODE_CLASS = PlcNode  # a group's member (`nodes.group`): made with its own cli_args
 
 def main(args: list[str] | None = None, executor_factory=events_executor) -> int:
     # The EventsExecutor, as the other nodes: its replies to fresh clients are as sure as the

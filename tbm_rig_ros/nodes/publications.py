@@ -12,8 +12,8 @@
   (wall) the held messages go out anyway, with a warning: they are "published before recording".
 - **Count.** Each publish counts; DDS numbers a writer's samples 1, 2, 3 …, so the count is also
   the writer's last sequence number.
-- **Ordered stop** (`finish`, called by `runtime.run_node` on SIGINT/SIGTERM before the node
-  closes): publishing stops (a later ``publish`` is dropped, not counted), held messages go out
+- **Ordered stop** (`finish_steps`, driven by `runtime.run_nodes` on SIGINT/SIGTERM before the
+  node closes): publishing stops (a later ``publish`` is dropped, not counted), held messages go out
   once their readers have matched (at most `GATE_AT_END_S`; else they are dropped, unpublished),
   the counts go out on `contract.PUBLISHED_REPORT`, and, if a recorder reads that topic, the
   node keeps its writers and spins until the recorder's answer on `contract.TAKEN_REPORT` names
@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import time
 from collections import deque
-from typing import Any, Callable
+from typing import Any, Iterator
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock as RclClock
@@ -175,27 +175,28 @@ class Publications:
             if status.name == self.name:
                 self.answer = status.message
 
-    def finish(self, spin_once: Callable[[float], None]) -> None:
+    def finish_steps(self) -> Iterator[float]:
         """Stop publishing, report the counts and, while a recorder is there to answer (a writer
         on TAKEN_REPORT: a bridge or an echo reading the reports is none), wait for its answer;
-        then log the counts."""
+        then log the counts. Yields how long to spin between looks (`runtime.run_nodes` spins
+        every node of the process meanwhile)."""
         self.finishing = True
         started = time.monotonic()
-        self._release_or_drop(spin_once, started + GATE_AT_END_S)
+        yield from self._release_or_drop(started + GATE_AT_END_S)
         self.report_pub.publish(_report_message(self.report(), self._node))
         recorder = self._recorder_present()
         deadline = started + END_WAIT_S + PUBLISHER_MARGIN_S
         while recorder and self.answer is None and time.monotonic() < deadline and self._recorder_present():
-            spin_once(0.02)
+            yield 0.02
         self._log(recorder)
 
-    def _release_or_drop(self, spin_once: Callable[[float], None], deadline: float) -> None:
+    def _release_or_drop(self, deadline: float) -> Iterator[float]:
         """Publish what is held once its readers have matched (waiting until `deadline`); what
         is still held then is dropped unpublished and said so: sent to readers that have not
         matched, it would be published and lost (a run stopped 1.2 s after its start lost 6)."""
         closed = [pub for pub in self.counted_publishers if pub.held and not pub.open()]
         while closed and time.monotonic() < deadline:
-            spin_once(0.02)
+            yield 0.02
             closed = [pub for pub in closed if not pub.open()]
         for pub in self.counted_publishers:
             if pub.open():

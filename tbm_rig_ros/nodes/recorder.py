@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import struct
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -121,8 +122,8 @@ class DrainingExecutor(SingleThreadedExecutor):
 
 
 class RecorderNode(Node):
-    def __init__(self) -> None:
-        super().__init__("recorder")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("recorder", cli_args=cli_args)
         p = self.params = Parameters(self, SPECS)
         if not p["output"]:
             raise SystemExit("recorder: parameter 'output' (bag directory) is required")
@@ -212,12 +213,13 @@ class RecorderNode(Node):
         return {node for node in self._reporting_nodes()
                 if node not in verdicts or not verdicts[node].complete}
 
-    def finish(self, spin_once) -> None:
-        """The ordered stop: take until every reporting node's counts are in (at most END_WAIT_S)."""
+    def finish_steps(self) -> Iterator[float]:
+        """The ordered stop: take until every reporting node's counts are in (at most END_WAIT_S);
+        yields how long to spin between looks (`runtime.run_nodes`)."""
         started = time.monotonic()
         self._discover()
         while self._pending() and time.monotonic() - started < END_WAIT_S:
-            spin_once(0.02)
+            yield 0.02
             self._answer(final=False)
         self.end_wait_s = time.monotonic() - started
 
@@ -379,6 +381,9 @@ def _writer_options(p: Parameters) -> dict:
     return {"compression": p["compression"], "max_bag_size_bytes": p["max_bag_size_bytes"],
             "max_bag_duration_ns": round(p["max_bag_duration_sec"] * 1e9)}
 
+
+NODE_CLASS = RecorderNode  # a group's member (`nodes.group`): made with its own cli_args
+EXECUTOR = DrainingExecutor
 
 def main(args: list[str] | None = None) -> int:
     return run_node(RecorderNode, args, executor_factory=DrainingExecutor)

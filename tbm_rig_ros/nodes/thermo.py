@@ -29,8 +29,8 @@ SPECS = [
 
 
 class ThermoNode(Node):
-    def __init__(self) -> None:
-        super().__init__("thermo_body")
+    def __init__(self, cli_args: list[str] | None = None) -> None:
+        super().__init__("thermo_body", cli_args=cli_args)
         p = self.params = Parameters(self, SPECS)
         self.publications = Publications(self)
         self.probe = ThermoProbe(ThermoConfig(
@@ -52,6 +52,8 @@ class ThermoNode(Node):
             out.variance = self.variance
             self.pub.publish(out)
 
+
+NODE_CLASS = ThermoNode  # a group's member (`nodes.group`): made with its own cli_args
 
 def main(args: list[str] | None = None) -> int:
     return run_node(ThermoNode, args)

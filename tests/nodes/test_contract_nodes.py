@@ -14,6 +14,7 @@ from waiting import wait_until
 from tbm_rig_ros import contract
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
 from tbm_rig_ros.launch import Launcher, load_graph
+from tbm_rig_ros.launch.groups import rig_groups
 from tbm_rig_ros.nodes.qos import bag_qos_profile
 from tbm_rig_ros.nodes.runtime import message_class
 
@@ -54,10 +55,15 @@ def expected_reads(node) -> dict[str, str]:
     return {read.port.name(node): read.port.type_name for read in contract.role(node.module).reads}
 
 
-def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_probe) -> None:
+LAYOUTS = {"separate": lambda graph: graph, "grouped": rig_groups}
+"""Every node in its own process, or the rig's nodes in one (`launch.groups`): the same contract."""
+
+
+@pytest.mark.parametrize("layout", sorted(LAYOUTS))
+def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_probe, layout) -> None:
     probe, spin = ros_probe
     graph = load_graph(DEFAULT_GRAPH).without("recorder")
-    graph = graph.with_parameters("bearing_sim", {"autostart": False})
+    graph = LAYOUTS[layout](graph.with_parameters("bearing_sim", {"autostart": False}))
     want = {node.name: (dict(contract.published(node)), expected_reads(node)) for node in graph.nodes}
 
     def complete() -> bool:
@@ -79,6 +85,8 @@ def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_
         offered = {topic: [bag_qos_profile(i.qos_profile) for i in probe.get_publishers_info_by_topic(topic)]
                    for pubs, _ in want.values() for topic in pubs}
         assert all(code is None for code in launcher.poll().values()), launcher.poll()
+        processes = {launcher.pid(name) for name in want}
+    assert len(processes) == (1 if layout == "grouped" else len(want))
 
     for name, (pubs, reads) in want.items():
         published, subscribed = seen[name]
@@ -96,13 +104,15 @@ def test_the_running_nodes_publish_and_read_what_the_contract_says(ros_env, ros_
         assert {(p.reliability, p.durability) for p in profiles} == {(qos.reliability, qos.durability)}, topic
 
 
-def test_in_a_namespace_every_rig_topic_moves_with_the_node(ros_env, ros_probe) -> None:
+@pytest.mark.parametrize("layout", sorted(LAYOUTS))
+def test_in_a_namespace_every_rig_topic_moves_with_the_node(ros_env, ros_probe, layout) -> None:
     """`-r __ns:=/cutter_07` on every node: the rig's topics are the contract's under /cutter_07
     (names are relative, as ROS names should be); /clock stays the graph's."""
     probe, spin = ros_probe
     ns = "/cutter_07"
     graph = load_graph(DEFAULT_GRAPH).without("recorder").with_parameters("bearing_sim", {"autostart": False})
     graph = dataclasses.replace(graph, nodes=tuple(dataclasses.replace(n, namespace=ns) for n in graph.nodes))
+    graph = LAYOUTS[layout](graph)
 
     def moved(topics: dict[str, str]) -> dict[str, str]:
         return {(ns + t if contract.rig_namespace(t) == "" else t): k for t, k in topics.items()}

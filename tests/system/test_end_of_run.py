@@ -231,8 +231,10 @@ def test_sigterm_to_an_experiment_stops_its_graph_and_keeps_every_message(ros_en
         child.proc.send_signal(signal.SIGTERM)
         assert child.proc.wait(timeout=60) == 130, child.output()
     output = child.output()
-    pids = [int(p) for p in re.findall(r"\[launcher\] node '\w+' started \(pid (\d+)\)", output)]
-    assert len(pids) == 6 and not [p for p in pids if _alive(p)], output[-3000:]
+    # the rig's nodes in one process (`launch.groups`), the recorder in its own
+    pids = [int(p) for p in re.findall(r"\[launcher\] (?:node|group) '\w+' started \(pid (\d+)\)", output)]
+    assert len(pids) == 2 and not [p for p in pids if _alive(p)], output[-3000:]
+    assert output.count("]: ready") == 6, output[-3000:]
     assert "tbm-rig: interrupted" in output
     logged = assert_everything_published_is_recorded(out / "bag", output)
     assert len(logged) == 7, logged

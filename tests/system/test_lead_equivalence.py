@@ -13,15 +13,10 @@ mode: repeats of the same stamp are compared once.
 
 from __future__ import annotations
 
-import dataclasses
-
-import numpy as np
-
 import pytest
-from rosbags.highlevel import AnyReader
+from bag_payloads import completed_ns, payloads
 
 from tbm_rig_ros.analysis import load_run
-from tbm_rig_ros.plc import Mode
 from tbm_rig_ros.experiment.run import run_experiment
 from tbm_rig_ros.plc import parse_program
 from waiting import isolated_ros_env
@@ -32,49 +27,6 @@ PROGRAM = parse_program({"name": "lead-equivalence", "interference_um": 30, "ste
     {"name": "run-up", "thrust_n": 0, "speed_rpm": 20, "duration_s": 1.5},
     {"name": "cut", "thrust_n": 5000, "speed_rpm": 20, "duration_s": 4},
     {"name": "unload", "thrust_n": 0, "speed_rpm": 0, "duration_s": 0.5}]})
-LEFT_OUT = ("/rosout", "/diagnostics", "/parameter_events")  # wall-clock and process facts
-
-
-def stamp_ns(message) -> int:
-    stamp = message.clock if hasattr(message, "clock") else message.header.stamp
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
-
-
-def canonical(value):
-    """A deserialised message as nested tuples of its field values (arrays as bytes): the CDR
-    bytes themselves may differ in their alignment padding."""
-    if dataclasses.is_dataclass(value):
-        return tuple((f.name, canonical(getattr(value, f.name))) for f in dataclasses.fields(value))
-    if isinstance(value, np.ndarray):
-        return (value.dtype.str, value.tobytes())
-    if isinstance(value, list):
-        return tuple(canonical(v) for v in value)
-    return value
-
-
-def payloads(bag) -> dict[str, list[tuple[int, tuple]]]:
-    """topic → (stamp, field values) of each message in recorded order, a /clock repeat once."""
-    out: dict[str, list[tuple[int, tuple]]] = {}
-    with AnyReader([bag]) as reader:
-        for conn, _log_time, raw in reader.messages():
-            if conn.topic not in LEFT_OUT:
-                seen = out.setdefault(conn.topic, [])
-                message = reader.deserialize(raw, conn.msgtype)
-                entry = (stamp_ns(message), canonical(message))
-                if not (conn.topic == "/clock" and seen and seen[-1] == entry):
-                    seen.append(entry)
-    return out
-
-
-def completed_ns(bag) -> int:
-    """Rig time of the PLC's first state reporting the programme completed and idle."""
-    with AnyReader([bag]) as reader:
-        plc = [c for c in reader.connections if c.topic == "/rig/plc/state"]
-        for conn, _log_time, raw in reader.messages(connections=plc):
-            state = reader.deserialize(raw, conn.msgtype)
-            if state.programs_completed >= 1 and state.mode == Mode.IDLE:
-                return stamp_ns(state)
-    raise AssertionError(f"{bag}: the programme never completed")
 
 
 @pytest.fixture(scope="module")
