@@ -4,8 +4,8 @@
     (≈ 1.5–2 min per rig count; writes benchmarks/results/scale.json)
 
 For N = 1, 2, …: `many_rigs(rig.yaml, N)` as `tbm-rig up --rigs N` starts it (each rig: simulator
-paced at real-time factor 1, PLC, two DH5980 at 20 kHz, body probe, each its own process; one
-recorder for all), every PLC started at OPERATING_POINT (`experiment.fleet`). After WARMUP_S at
+paced at real-time factor 1, PLC, two DH5980 at 20 kHz, body probe, in one process per rig,
+`launch.groups`, or with ``--separate-processes`` each its own; one recorder for all), every PLC started at OPERATING_POINT (`experiment.fleet`). After WARMUP_S at
 the operating point, a window of `--window-s` of wall time is measured:
 
 - real-time factor of each rig: the slope of its simulator's header stamps (rig time, counted on
@@ -13,7 +13,8 @@ the operating point, a window of `--window-s` of wall time is measured:
   that cannot keep up falls behind: slope < 1;
 - loss: the recorder's own `recorder.lost.*` counts and the gaps in the publishers' sequence
   numbers the bag holds (whole run), and blocks per accelerometer against 20 per second;
-- CPU per node kind: utime + stime from /proc/<pid>/stat over the window, in % of one core;
+- CPU per process kind (a rig's group, or each node kind): utime + stime from /proc/<pid>/stat
+  over the window, in % of one core;
 - channels (recorded topics, accelerometer channels), samples/s and payload MB/s recorded in the
   window.
 
@@ -49,7 +50,8 @@ from tbm_rig_ros.experiment.errors import ConductorError  # noqa: E402
 from tbm_rig_ros.experiment.fleet import Fleet  # noqa: E402
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH  # noqa: E402
 from tbm_rig_ros.launch import Launcher, load_graph, many_rigs  # noqa: E402
-from tbm_rig_ros.launch.rigs import rig_namespaces  # noqa: E402
+from tbm_rig_ros.launch.groups import rig_groups  # noqa: E402
+from tbm_rig_ros.launch.rigs import RIG_PREFIX, rig_namespaces  # noqa: E402
 from tbm_rig_ros.plc import Mode  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "scale.json"
@@ -67,11 +69,14 @@ CLK_TCK = os.sysconf("SC_CLK_TCK")
 
 
 def kind_of(label: str) -> str:
+    if "/" not in label and label.startswith(RIG_PREFIX):
+        return "rig"      # a rig's group: every node of the rig in one process
     return label.rsplit("/", 1)[-1].split("_")[0] if "dh5980" not in label else "dh5980"
 
 
-def fleet_graph(n: int, out: Path, domain: int):
+def fleet_graph(n: int, out: Path, domain: int, grouped: bool = True):
     graph = many_rigs(load_graph(DEFAULT_GRAPH), n)
+    graph = rig_groups(graph) if grouped else graph
     for ns in rig_namespaces(n):
         graph = graph.with_parameters(f"{ns[1:]}/plc", OPERATING_POINT)
     graph = graph.with_parameters("recorder", {"output": str(out)})
@@ -100,9 +105,18 @@ def at_operating_point(states) -> bool:
                and s.speed_rpm >= OPERATING_POINT["speed_setpoint_rpm"] - 0.01 for s in states.values())
 
 
+def process_labels(launcher: Launcher) -> dict[str, str]:
+    """{label of a process: a node's label in it}: each group once, by its name."""
+    labels = {}
+    for node in launcher.graph.nodes:
+        labels.setdefault(node.group or node.label, node.label)
+    return labels
+
+
 def measure_window(launcher: Launcher, window_s: float, fleet: Fleet) -> dict:
-    labels = launcher.graph.node_names
-    before = {label: cpu_ticks(launcher.pid(label)) for label in labels}
+    processes = process_labels(launcher)
+    labels = list(processes)
+    before = {label: cpu_ticks(launcher.pid(processes[label])) for label in labels}
     self_before = resource.getrusage(resource.RUSAGE_SELF)
     busy0, total0 = machine_busy()
     t0 = time.time_ns()
@@ -111,7 +125,7 @@ def measure_window(launcher: Launcher, window_s: float, fleet: Fleet) -> dict:
     t1 = time.time_ns()
     busy1, total1 = machine_busy()
     self_after = resource.getrusage(resource.RUSAGE_SELF)
-    after = {label: cpu_ticks(launcher.pid(label)) for label in labels}
+    after = {label: cpu_ticks(launcher.pid(processes[label])) for label in labels}
     seconds = (t1 - t0) / 1e9
     per_node = {label: 100.0 * (after[label] - before[label]) / CLK_TCK / seconds for label in labels}
     conductor = (self_after.ru_utime + self_after.ru_stime - self_before.ru_utime - self_before.ru_stime)
@@ -120,10 +134,10 @@ def measure_window(launcher: Launcher, window_s: float, fleet: Fleet) -> dict:
             "machine_busy_pct": 100.0 * (busy1 - busy0) / max(1, total1 - total0) * os.cpu_count()}
 
 
-def run_count(n: int, window_s: float, work: Path) -> dict:
+def run_count(n: int, window_s: float, work: Path, grouped: bool = True) -> dict:
     domain = benchmark_domain_id()
     bag = work / f"rigs_{n}"
-    graph = fleet_graph(n, bag, domain)
+    graph = fleet_graph(n, bag, domain, grouped)
     sink = io.StringIO()
     with Launcher(graph, sink=sink) as launcher:
         launcher.start()
@@ -247,11 +261,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--max-rigs", type=int, default=8)
     parser.add_argument("--window-s", type=float, default=60.0)
     parser.add_argument("--first-rigs", type=int, default=1, help="start the search here")
+    parser.add_argument("--separate-processes", action="store_true",
+                        help="every node its own process (default: one process per rig)")
     args = parser.parse_args(argv)
     rows = []
     with tempfile.TemporaryDirectory(prefix="tbm_scale_") as work:
         for n in range(args.first_rigs, args.max_rigs + 1):
-            row = run_count(n, args.window_s, Path(work))
+            row = run_count(n, args.window_s, Path(work), not args.separate_processes)
             row["cpu_pct_per_node_kind"] = cpu_by_kind(row) if row["started"] else {}
             row["passed"] = passed(row)
             rows.append(row)
@@ -261,16 +277,16 @@ def main(argv: list[str] | None = None) -> int:
             if not row["passed"]:
                 break
     best = max((r["rigs"] for r in rows if r["passed"]), default=0)
-    write_results(rows, best, args.window_s)
+    write_results(rows, best, args.window_s, "separate" if args.separate_processes else "grouped")
     return 0
 
 
-def write_results(rows: list[dict], best: int, window_s: float) -> None:
+def write_results(rows: list[dict], best: int, window_s: float, layout: str) -> None:
     top = next((r for r in rows if r["rigs"] == best), None)
     results = {
         "benchmark": "rigs at real-time factor 1 with 0 lost (benchmarks/scale.py)",
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_at_end": os.getloadavg()},
-        "window_s": window_s, "operating_point": OPERATING_POINT,
+        "window_s": window_s, "layout": layout, "operating_point": OPERATING_POINT,
         "criteria": {"real_time_factor_min": RTF_MIN, "end_lag_max_s": LAG_MAX_S, "blocks_fraction_min": BLOCKS_MIN, "lost": 0, "gaps": 0},
         "largest_rigs_at_rtf_1": best,
         "at_largest": None if top is None else {k: top[k] for k in (

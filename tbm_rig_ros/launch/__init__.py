@@ -1,4 +1,5 @@
-"""Our replacement for ``ros2 launch``: a YAML graph of nodes, each run as its own process.
+"""Our replacement for ``ros2 launch``: a YAML graph of nodes, each run as its own process or with
+the other nodes of its group in one (``group:``, `nodes.group`).
 
 The launcher never imports rclpy; it only builds ``--ros-args`` command lines and supervises
 processes.
@@ -7,7 +8,7 @@ processes.
 |----------------|-------------------------------------------------------------------|
 | ``graph``      | YAML/dict → frozen ``GraphSpec``/``NodeSpec``, validation          |
 | ``rcl_syntax`` | the rcl ``-p name:=value`` / ``-r from:=to`` grammar, typed values |
-| ``command``    | ``NodeSpec`` → argv with ``--ros-args``                            |
+| ``command``    | ``NodeSpec`` (or a group's nodes) → argv with ``--ros-args``       |
 | ``process``    | one child in its own process group: output reader, reaper         |
 | ``output``     | ``[name] line`` prefixing onto one sink, per-node tail            |
 | ``launcher``   | ``Launcher``: start, supervise (required/respawn), escalate stop   |
@@ -15,6 +16,7 @@ processes.
 | ``hil``        | wall-clock graph with real devices in place of left-out nodes     |
 | ``split``      | part of the graph on this host, the rest on others (``--only``)    |
 | ``rigs``       | N rigs in one graph, one ROS namespace each (``--rigs N``)         |
+| ``groups``     | which nodes share a process: a rig per process                    |
 | ``errors``     | ``LaunchError`` and its subclasses ``GraphError``, ``NodeStartError`` |
 
 Command line: ``python -m tbm_rig_ros.launch graph.yaml [--without NODE ... | --only NODE,...]``.

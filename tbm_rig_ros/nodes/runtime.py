@@ -1,5 +1,9 @@
 """Process entry for our nodes: init with the command line's `--ros-args`, spin, close cleanly.
 
+One node per process (`run_node`), or several on one executor (`run_nodes`, a group of the graph:
+`nodes.group`), each with its own `--ros-args`; signals, the ordered stop and `close()` are the
+same for one node and for all the nodes of a process together.
+
 Signals. rclpy's own handlers shut the context down and then chain to Python's SIGINT handler,
 which raises KeyboardInterrupt at whatever line runs next: inside a subscription callback, between
 a bag write and its count, or inside a flush. Our nodes therefore install no rclpy handler. A
