@@ -49,6 +49,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rosgraph_msgs.msg import Clock
 from rclpy.clock import Clock as RclClock
 from rclpy.clock_type import ClockType
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -66,7 +67,7 @@ from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PublisherReport, Recor
                                               published_custom_data)
 
 
-DRAIN_MAX = 256  # messages taken per turn before timers and other topics get a turn
+DRAIN_MAX = 1000  # messages taken per turn before timers and other topics get a turn (a queue's depth)
 FLUSH_TICKS = 5  # flush timer ticks per flush period
 _UINT32 = 1 << 32
 
@@ -102,14 +103,35 @@ SPECS = [
 ]
 
 
+_NO_EVENTS = SubscriptionEventCallbacks(use_default_callbacks=False)
+
+
 def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
     if value not in allowed:
         raise ValueError(f"{name}={value!r} refused: allowed {', '.join(allowed)}")
 
 
+TURN_S = 0.02
+"""Shortest time between two waits of the recorder's executor. rclpy's wait-set executor rebuilds
+its wait set in Python at every wait, at a cost that grows with the subscriptions: with 24 topics
+(4 rigs) 57 % of the recorder's CPU went there, at ~3.5 messages per wait. Waiting at most every
+TURN_S lets each wait collect a turn's worth (a topic's 1000-deep queue holds 50 s of a 20 Hz
+topic; DRAIN_MAX per topic per turn bounds a single topic at DRAIN_MAX / TURN_S messages/s)."""
+
+
 class DrainingExecutor(SingleThreadedExecutor):
     """A SingleThreadedExecutor that hands a ready subscription with a `drain` attribute to it
-    instead of taking one message itself: the recorder takes with the publisher's GID."""
+    instead of taking one message itself (the recorder takes with the publisher's GID), and waits
+    at most every TURN_S."""
+
+    _next_wait = 0.0
+
+    def _wait_for_ready_callbacks(self, *args, **kwargs):
+        delay = self._next_wait - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        self._next_wait = time.monotonic() + TURN_S
+        yield from super()._wait_for_ready_callbacks(*args, **kwargs)
 
     def _take_subscription(self, sub):
         drain = getattr(sub, "drain", None)
@@ -228,8 +250,10 @@ class RecorderNode(Node):
         self.writer.add_topic(topic, type_name, offered)
         self.counts[topic] = TopicCounts()
         profile = sel.subscription_qos(offered, self.qos_overrides.get(topic))
+        # no default QoS/type event handlers: two more wait-set entities per topic at every wait,
+        # and a reader the QoS keeps from a writer shows up as that writer's messages missing
         subscription = self.create_subscription(message_class(type_name), topic, _never_called,
-                                                rclpy_qos(profile), raw=True)
+                                                rclpy_qos(profile), raw=True, event_callbacks=_NO_EVENTS)
         taker = SerializedTaker(subscription)
         self.takers[topic] = taker
         subscription.drain = lambda: self._drain(topic, taker, DRAIN_MAX)
