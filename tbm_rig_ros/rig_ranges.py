@@ -16,3 +16,7 @@ interference; the paper's fits (0-35 µm, Figs 7, 13) lie well inside."""
 INTERFERENCE_INSTALLED_UM = 30.0
 """Chosen: the fit installed when nothing says otherwise, the paper's optimum (Sec. 3.4: at 5000 N
 "when the bearing interference is 30 μm, the bearing vibration is small")."""
+AMBIENT_MIN_C = -20.0
+AMBIENT_MAX_C = 60.0
+"""Assumed: the ambient temperatures of the rig's hall the model accepts (an unheated hall in
+winter to a hot summer, with margin); the rig's temperatures start there."""

@@ -42,6 +42,7 @@ EXPECTED_CODES = {
     "tbm_rig_ros.nodes.errors.NodeError": EXIT_FAILURE,
     "tbm_rig_ros.cli._common.UsageError": EXIT_USAGE,
     "tbm_rig_ros.plc.errors.PlcInputError": EXIT_USAGE,
+    "tbm_rig_ros.hil.errors.HilInputError": EXIT_USAGE,
     "tbm_rig_ros.bag.writer.PartialWrite": EXIT_FAILURE,
     "tbm_rig_ros.analysis.replay_pipeline.PipelineError": EXIT_FAILURE,
 }
@@ -58,6 +59,7 @@ KEPT_PARENTS = {
     "tbm_rig_ros.nodes.errors.NodeError": RuntimeError,
     "tbm_rig_ros.cli._common.UsageError": ValueError,
     "tbm_rig_ros.plc.errors.PlcInputError": ValueError,
+    "tbm_rig_ros.hil.errors.HilInputError": ValueError,
     "tbm_rig_ros.analysis.replay_pipeline.PipelineError": RuntimeError,
 }
 
@@ -92,7 +94,7 @@ def test_every_error_of_every_package_is_a_rig_error(package):
 
 
 def test_every_package_with_errors_is_known():
-    assert {"analysis", "bag", "experiment", "launch", "model", "nodes", "paper", "plc", "sensors",
+    assert {"analysis", "bag", "experiment", "hil", "launch", "model", "nodes", "paper", "plc", "sensors",
             "transport"} == set(ERROR_MODULES)
 
 

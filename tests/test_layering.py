@@ -41,7 +41,7 @@ FLOORS: dict[str, int] = {
     "rig_ranges": 0,                          # and the rig's ranges (the PLC's limits, the model's operating point)
     "model": 1, "bag": 1, "plc": 1,           # cores that stand alone
     "sensors": 2, "transport": 2,
-    "analysis": 3,
+    "analysis": 3, "hil": 3,                 # hil: the device check and the faults' effects
     "paper": 4,
     "nodes": 5, "launch": 5,                  # the ROS side
     "experiment": 6,
@@ -59,7 +59,8 @@ MAY_IMPORT: dict[str, set[str]] = {
     "plc": {"errors", "rig_ranges"},
     "sensors": {"errors", "model"},
     "transport": {"bag", "errors"},
-    "analysis": {"bag", "contract", "errors", "model", "sensors"},
+    "analysis": {"bag", "contract", "errors", "model", "plc", "sensors"},
+    "hil": {"contract", "errors", "model", "plc", "rig_ranges", "sensors"},
     "paper": {"analysis", "errors", "model", "sensors"},
     "nodes": {"bag", "contract", "errors", "model", "plc", "sensors", "transport"},
     "launch": {"contract", "errors", "transport"},
@@ -67,7 +68,8 @@ MAY_IMPORT: dict[str, set[str]] = {
     "cli": {"analysis", "bag", "errors", "experiment", "launch", "model", "nodes", "paper", "plc", "transport"},
 }
 
-PURE_CORES = ("contract", "errors", "rig_ranges", "model", "bag", "transport", "plc", "sensors", "analysis", "paper")
+PURE_CORES = ("contract", "errors", "rig_ranges", "model", "bag", "transport", "plc", "sensors", "analysis", "hil",
+              "paper")
 ROS_SIDE = ("nodes", "launch", "experiment", "cli")
 
 # What the pure cores may import besides the standard library (sys.stdlib_module_names) and the project:
@@ -83,6 +85,7 @@ THIRD_PARTY: dict[str, set[str]] = {
     "plc": {"yaml"},
     "sensors": {"numpy", "scipy"},
     "analysis": {"numpy", "scipy"},
+    "hil": {"numpy"},
     "paper": {"numpy", "scipy", "matplotlib", "SALib"},   # SALib: the sensitivity study (paper.sensitivity)
 }
 

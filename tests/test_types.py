@@ -8,7 +8,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 CHECKED = ("tbm_rig_ros/model", "tbm_rig_ros/bag", "tbm_rig_ros/transport", "tbm_rig_ros/contract.py",
-           "tbm_rig_ros/plc", "tbm_rig_ros/sensors")
+           "tbm_rig_ros/plc", "tbm_rig_ros/sensors", "tbm_rig_ros/hil")
 
 
 def test_mypy_finds_nothing(tmp_path):

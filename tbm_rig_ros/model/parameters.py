@@ -39,7 +39,8 @@ class OperatingPoint:
         require_in_range("speed_rpm", self.speed_rpm, 0.0, R.SPEED_MAX_RPM)
         require_in_range("interference_um", self.interference_um, R.INTERFERENCE_MIN_UM,
                          R.INTERFERENCE_MAX_UM)
-        require_in_range("ambient_temperature_c", self.ambient_temperature_c, -20.0, 60.0)
+        require_in_range("ambient_temperature_c", self.ambient_temperature_c, R.AMBIENT_MIN_C,
+                         R.AMBIENT_MAX_C)
 
 
 @dataclass(frozen=True)

@@ -16,10 +16,13 @@ Format::
         speed_rpm: 0
         interference_um: 35    # the fit installed once thrust and speed are 0
         duration_s: 60
+    faults:                    # optional: faults to rehearse, at rig times from the programme's start
+      - {kind: silent, target: thermo_body, at_s: 30, duration_s: 5}   # `tbm_rig_ros.plc.faults`
 
 Every step is checked before the program is accepted; an error names the step and the field.
 `sensors` is for the experiment runner: a sensor the program does not list is left out of the
-graph (the paper's temperature test read no accelerometer).
+graph (the paper's temperature test read no accelerometer). `faults` (`plc.faults`) must each end
+within the programme and target the simulator or a sensor the programme reads.
 """
 
 from __future__ import annotations
@@ -32,11 +35,12 @@ from typing import Any
 import yaml
 
 from tbm_rig_ros.plc.errors import PlcInputError
+from tbm_rig_ros.plc.faults import ACCELEROMETERS, PROBES, Fault, check_schedule, fault_as_dict, parse_fault
 from tbm_rig_ros.plc.limits import RigLimits
 
 _STEP_KEYS = {"name", "thrust_n", "speed_rpm", "clamp_mpa", "duration_s", "interference_um"}
-_PROGRAM_KEYS = {"name", "interference_um", "steps", "description", "sensors"}
-SENSOR_NODES = ("dh5980_x", "dh5980_y", "thermo_body")
+_PROGRAM_KEYS = {"name", "interference_um", "steps", "description", "sensors", "faults"}
+SENSOR_NODES = ACCELEROMETERS + PROBES   # ("dh5980_x", "dh5980_y", "thermo_body")
 DEFAULT_CLAMP_MPA = 10.0
 MAX_STEP_DURATION_S = 48 * 3600.0
 
@@ -61,15 +65,22 @@ class Program:
     steps: tuple[ProgramStep, ...]
     interference_um: float | None = None
     sensors: tuple[str, ...] = SENSOR_NODES
+    faults: tuple[Fault, ...] = ()   # rehearsed faults, at rig times from the programme's start
 
     @property
     def duration_s(self) -> float:
         return sum(step.duration_s for step in self.steps)
 
+    @property
+    def duration_ns(self) -> int:
+        return sum(step.duration_ns for step in self.steps)
+
     def as_dict(self) -> dict[str, Any]:
         """The program as `parse_program` reads it (for the PLC's run_program service)."""
         steps = [{k: v for k, v in vars(step).items() if v is not None} for step in self.steps]
-        head = {"name": self.name, "sensors": list(self.sensors), "steps": steps}
+        head: dict[str, Any] = {"name": self.name, "sensors": list(self.sensors), "steps": steps}
+        if self.faults:
+            head["faults"] = [fault_as_dict(fault) for fault in self.faults]
         return head if self.interference_um is None else {**head, "interference_um": self.interference_um}
 
 
@@ -103,8 +114,17 @@ def parse_program(text_or_dict: str | dict[str, Any], limits: RigLimits = RigLim
         interference = limits.check_interference("program.interference_um",
                                                  _number("program", "interference_um", interference))
     steps = tuple(_parse_step(i, s, limits) for i, s in enumerate(steps_raw))
+    sensors = _sensors(raw.get("sensors", list(SENSOR_NODES)))
+    faults = _faults(raw.get("faults", []))
+    check_schedule(faults, sensors, sum(step.duration_ns for step in steps))
     return Program(name=str(raw.get("name", "unnamed")), steps=steps, interference_um=interference,
-                   sensors=_sensors(raw.get("sensors", list(SENSOR_NODES))))
+                   sensors=sensors, faults=faults)
+
+
+def _faults(value: Any) -> tuple[Fault, ...]:
+    if not isinstance(value, list):
+        raise PlcInputError(f"program: faults={value!r} must be a list of faults (kind, target, at_s, duration_s)")
+    return tuple(parse_fault(f"fault {i}", raw) for i, raw in enumerate(value))
 
 
 def _sensors(value: Any) -> tuple[str, ...]:
