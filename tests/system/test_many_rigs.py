@@ -21,6 +21,7 @@ from tbm_rig_ros.analysis.recorded import bag_rig_namespaces
 from tbm_rig_ros.bag import BagReader
 from tbm_rig_ros.experiment.fleet import Fleet
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
+from tbm_rig_ros.launch.groups import rig_groups
 from tbm_rig_ros.launch import Launcher, load_graph, many_rigs
 from tbm_rig_ros.launch.rigs import rig_namespaces
 from tbm_rig_ros.plc import Mode
@@ -34,8 +35,9 @@ TAIL_S = {contract.temperature_topic(contract.BODY_PROBE): 2.5}  # 1 Hz; every o
 TAIL_DEFAULT_S = 1.0
 
 
-def fleet_graph(tmp_path: Path, domain: int):
+def fleet_graph(tmp_path: Path, domain: int, layout: str):
     graph = many_rigs(load_graph(DEFAULT_GRAPH), RIGS)
+    graph = rig_groups(graph) if layout == "grouped" else graph   # `up --rigs N`'s default, or --separate-processes
     for ns in rig_namespaces(RIGS):
         graph = graph.with_parameters(f"{ns[1:]}/plc", {
             "thrust_setpoint_n": THRUST_N, "speed_setpoint_rpm": SPEED_RPM,
@@ -54,11 +56,11 @@ def at_operating_point(states) -> bool:
     return all(s.mode == Mode.RUNNING and s.thrust_n >= THRUST_N - 1 for s in states.values())
 
 
-def run_fleet(tmp_path: Path) -> tuple[Path, int, str]:
+def run_fleet(tmp_path: Path, layout: str) -> tuple[Path, int, str]:
     """Run both rigs at the operating point for RUN_S; stop the publishers, then the recorder.
     The bag, the wall time (ns) the publishers were stopped, the launcher's output."""
     domain = unique_domain_id()
-    graph = fleet_graph(tmp_path, domain)
+    graph = fleet_graph(tmp_path, domain, layout)
     sink = io.StringIO()
     with Launcher(graph, sink=sink) as launcher:
         launcher.start()
@@ -75,9 +77,9 @@ def run_fleet(tmp_path: Path) -> tuple[Path, int, str]:
     return tmp_path / "fleet", stopped_ns, sink.getvalue()
 
 
-@pytest.fixture(scope="module")
-def fleet_bag(tmp_path_factory) -> tuple[Path, int, str]:
-    return run_fleet(tmp_path_factory.mktemp("many_rigs"))
+@pytest.fixture(scope="module", params=["grouped", "separate"])
+def fleet_bag(tmp_path_factory, request) -> tuple[Path, int, str]:
+    return run_fleet(tmp_path_factory.mktemp(f"many_rigs_{request.param}"), request.param)
 
 
 def test_every_rig_topic_is_recorded_in_its_namespace(fleet_bag) -> None:
