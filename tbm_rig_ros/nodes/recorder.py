@@ -67,7 +67,7 @@ from tbm_rig_ros.transport.end_of_run import (END_WAIT_S, PublisherReport, Recor
                                               published_custom_data)
 
 
-DRAIN_MAX = 1000  # messages taken per turn before timers and other topics get a turn (a queue's depth)
+DRAIN_MAX = 256  # messages taken per turn before timers and other topics get a turn
 FLUSH_TICKS = 5  # flush timer ticks per flush period
 _UINT32 = 1 << 32
 
@@ -112,26 +112,22 @@ def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
 
 
 TURN_S = 0.02
-"""Shortest time between two waits of the recorder's executor. rclpy's wait-set executor rebuilds
-its wait set in Python at every wait, at a cost that grows with the subscriptions: with 24 topics
-(4 rigs) 57 % of the recorder's CPU went there, at ~3.5 messages per wait. Waiting at most every
-TURN_S lets each wait collect a turn's worth (a topic's 1000-deep queue holds 50 s of a 20 Hz
-topic; DRAIN_MAX per topic per turn bounds a single topic at DRAIN_MAX / TURN_S messages/s)."""
+"""Shortest time between two waits of the recorder's executor while it is lightly loaded. rclpy's
+wait-set executor rebuilds its wait set in Python at every wait, at a cost that grows with the
+subscriptions: with 24 topics (4 rigs) 57 % of the recorder's CPU went there, at ~3.5 messages per
+wait. A light turn (fewer than BUSY_TURN messages taken) is followed by a pause up to TURN_S, so
+the next wait collects more (a 1000-deep queue holds 50 s of a 20 Hz topic); after a busy turn
+the recorder waits again at once, as a flat-out publisher needs (`benchmarks/recorder.py`)."""
+BUSY_TURN = 100
 
 
 class DrainingExecutor(SingleThreadedExecutor):
     """A SingleThreadedExecutor that hands a ready subscription with a `drain` attribute to it
-    instead of taking one message itself (the recorder takes with the publisher's GID), and waits
-    at most every TURN_S."""
+    instead of taking one message itself (the recorder takes with the publisher's GID), and after
+    a light turn pauses before its next wait (TURN_S)."""
 
     _next_wait = 0.0
-
-    def _wait_for_ready_callbacks(self, *args, **kwargs):
-        delay = self._next_wait - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        self._next_wait = time.monotonic() + TURN_S
-        yield from super()._wait_for_ready_callbacks(*args, **kwargs)
+    _taken = 0
 
     def _take_subscription(self, sub):
         drain = getattr(sub, "drain", None)
@@ -139,8 +135,15 @@ class DrainingExecutor(SingleThreadedExecutor):
             return super()._take_subscription(sub)
 
         async def _execute() -> None:
-            drain()
+            self._taken += drain()
         return _execute
+
+    def _wait_for_ready_callbacks(self, *args, **kwargs):
+        delay = self._next_wait - time.monotonic()
+        if delay > 0 and self._taken < BUSY_TURN:
+            time.sleep(delay)
+        self._next_wait, self._taken = time.monotonic() + TURN_S, 0
+        yield from super()._wait_for_ready_callbacks(*args, **kwargs)
 
 
 class RecorderNode(Node):
@@ -261,8 +264,8 @@ class RecorderNode(Node):
         self.get_logger().info(f"subscribed {topic} [{type_name}] "
                                f"{profile.reliability}/{profile.durability}")
 
-    def _drain(self, topic: str, taker: SerializedTaker, limit: int) -> None:
-        """Take up to `limit` queued messages of `topic`, then write them in one call."""
+    def _drain(self, topic: str, taker: SerializedTaker, limit: int) -> int:
+        """Take up to `limit` queued messages of `topic`, then write them in one call; how many."""
         counts, now_ns = self.counts[topic], self.now_ns
         is_clock = topic == contract.CLOCK and self.sim_time
         batch = []
@@ -272,7 +275,7 @@ class RecorderNode(Node):
             counts.on_received(gid, sequence)
             batch.append((data, now_ns(), source_ns, sequence % _UINT32))
         if not batch:
-            return
+            return 0
         if len(self.answered) < len(self.ledger.reports):
             self._answer(final=False)
         try:
@@ -282,6 +285,7 @@ class RecorderNode(Node):
             self._report_write_failure(topic, exc, len(batch) - exc.written)
         except BagError as exc:
             self._report_write_failure(topic, exc, len(batch))
+        return len(batch)
 
     def _report_write_failure(self, topic: str, exc: BagError, lost: int) -> None:
         """Messages that could not be written stay counted as received and not written."""
