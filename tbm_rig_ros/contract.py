@@ -65,6 +65,8 @@ STATUS_QOS = Qos(depth=10)
 # keyless reader history, so the depth bounds the nodes reporting at once (a reader of depth 1
 # kept only the last of six reports, measured).
 REPORT_QOS = Qos(depth=1000, durability="transient_local")
+# Rehearsed faults' start and end events (`nodes.fault_injection`): rare, reliable, kept until read.
+FAULT_QOS = Qos(depth=100)
 
 # --- topics ---------------------------------------------------------------------------------
 
@@ -77,6 +79,7 @@ DIAGNOSTICS = "/diagnostics"
 ACCEL = "/rig/sensors/{name}/accel"              # {name}: the accelerometer node's name
 TEMPERATURE = "/rig/sensors/{name}/temperature"  # {name}: the probe node's name
 BODY_PROBE = "thermo_body"  # the probe node whose temperature the PLC's interlock reads
+FAULTS = "/rig/faults"  # a rehearsed fault's start and end, from the node that injects it (`plc.faults.fault_record`)
 PUBLISHED_REPORT = "/recording/published"  # each node's published counts at the end of a run
 TAKEN_REPORT = "/recording/taken"          # the recorder's answer: each node's messages all taken
 END_OF_RUN_TOPICS = (PUBLISHED_REPORT, TAKEN_REPORT)
@@ -142,6 +145,7 @@ TOPICS: Mapping[str, Topic] = MappingProxyType({t.name: t for t in (
     Topic(ACCEL, "tbm_rig_msgs/msg/AccelBlock"),
     Topic(TEMPERATURE, "sensor_msgs/msg/Temperature"),
     Topic(DIAGNOSTICS, "diagnostic_msgs/msg/DiagnosticArray", STATUS_QOS),
+    Topic(FAULTS, "diagnostic_msgs/msg/DiagnosticArray", FAULT_QOS),
     Topic(PUBLISHED_REPORT, "diagnostic_msgs/msg/DiagnosticArray", REPORT_QOS),
     Topic(TAKEN_REPORT, "diagnostic_msgs/msg/DiagnosticArray", REPORT_QOS),
 )})

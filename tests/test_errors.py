@@ -140,6 +140,7 @@ VERBS = {
     "play": (["play", "some.bag"], "tbm_rig_ros.cli.play", "run"),
     "record": (["record", "-o", "out"], "tbm_rig_ros.cli.record", "run"),
     "bridge": (["bridge"], "tbm_rig_ros.cli.bridge", "run"),
+    "hil": (["hil", "check", "dh5980_x"], "tbm_rig_ros.cli.hil", "run"),
 }
 
 ERRORS = [

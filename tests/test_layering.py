@@ -62,10 +62,11 @@ MAY_IMPORT: dict[str, set[str]] = {
     "analysis": {"bag", "contract", "errors", "model", "plc", "sensors"},
     "hil": {"contract", "errors", "model", "plc", "rig_ranges", "sensors"},
     "paper": {"analysis", "errors", "model", "sensors"},
-    "nodes": {"bag", "contract", "errors", "model", "plc", "sensors", "transport"},
+    "nodes": {"bag", "contract", "errors", "hil", "model", "plc", "sensors", "transport"},
     "launch": {"contract", "errors", "transport"},
     "experiment": {"contract", "errors", "launch", "model", "nodes", "plc"},
-    "cli": {"analysis", "bag", "errors", "experiment", "launch", "model", "nodes", "paper", "plc", "transport"},
+    "cli": {"analysis", "bag", "errors", "experiment", "hil", "launch", "model", "nodes", "paper", "plc",
+            "transport"},
 }
 
 PURE_CORES = ("contract", "errors", "rig_ranges", "model", "bag", "transport", "plc", "sensors", "analysis", "hil",

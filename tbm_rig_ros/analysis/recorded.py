@@ -17,6 +17,7 @@ import numpy as np
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.analysis.errors import AnalysisError
+from tbm_rig_ros.analysis.fault_records import RecordedFault, fault_events, paired
 from tbm_rig_ros.analysis.accel_store import ACCEL_BLOCK, matches, parse_accel, parse_accel_rows, same_layout
 from tbm_rig_ros.analysis.sample_store import SampleWriter, StoredSamples
 from tbm_rig_ros.bag import BagError, BagReader, MessageBatch
@@ -113,6 +114,7 @@ class RecordedRun:
     custom_data: dict[str, str] = field(default_factory=dict)
     program_names: tuple[str, ...] = ()   # distinct non-empty PlcState.program_name, in order
     stopped: Stop | None = None           # the bag could not be read to its end: where and why
+    faults: tuple[RecordedFault, ...] = ()   # rehearsed faults, from their start and end events (`contract.FAULTS`)
 
 
 @dataclass(frozen=True)
@@ -206,7 +208,23 @@ def _load(reader: BagReader, path: Path, rig: str | None, opened_with: str) -> R
                             f"it has {sorted(types)}")
     names = tuple(topics[by_type(PLC)[0]].programs) if by_type(PLC) else ()
     stop = _stop(topics.values(), opened_with, failure, reader.recovery_notes)
-    return RecordedRun(path, stats, plc, bearing, accel, temperature, dict(reader.metadata.custom_data), names, stop)
+    faults = _recorded_faults(reader, decoder, [t for t in wanted if t.endswith(contract.FAULTS)])
+    return RecordedRun(path, stats, plc, bearing, accel, temperature, dict(reader.metadata.custom_data), names, stop,
+                       faults)
+
+
+def _recorded_faults(reader: BagReader, decoder: MessageDecoder, topics: list[str]) -> tuple[RecordedFault, ...]:
+    """The fault events of `topics` (a few messages: decoded one by one), paired start with end."""
+    if not topics:
+        return ()
+    messages = []
+    try:
+        for _raw, msg in decoder.decoded(reader.messages(sorted(topics))):
+            values = {kv.key: kv.value for status in msg.status for kv in status.values}
+            messages.append((_stamp_ns(msg), values))
+    except BagError:
+        pass      # a damaged bag: the events up to the damage (`RecordedRun.stopped` says where)
+    return paired(fault_events(messages))
 
 
 def _read_all(batches: Iterator[MessageBatch], topics: dict[str, _TopicReader]) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from tbm_rig_ros.analysis.compare import Analysis
+from tbm_rig_ros.analysis.fault_records import reaction_lines
 from tbm_rig_ros.analysis.table import Column, fmt, text_table, write_csv
 
 ROW_COLUMNS = (Column("quantity", 58), Column("unit", 5), Column("measured", 10, ">"), Column("model", 10, ">"),
@@ -23,6 +24,7 @@ def analysis_text(analysis: Analysis) -> str:
              "the recorded PLC history (seed differs from the run); acceleration in the DH5980 band",
              *analysis.findings,
              *([f"incomplete bag: {analysis.run.stopped.describe()}"] if analysis.run.stopped else []),
+             *fault_lines(analysis.run),
              "",
              text_table(ROW_COLUMNS, [[r.quantity, r.unit, fmt(r.measured), fmt(r.model), fmt(r.difference, 3),
                                        fmt(r.difference_pct, 3)] for r in analysis.rows])]
@@ -44,6 +46,13 @@ def _steady_lines(analysis: Analysis) -> list[str]:
             f"  fit pressure {snap.fit_pressure_mpa:.1f} MPa, hoop stress {snap.hoop_stress_mpa:.0f} MPa, "
             f"clearance {snap.clearance_um:.2f} µm, radial stiffness {snap.radial_stiffness_n_per_m:.3e} N/m "
             f"per bearing, {snap.loaded_rollers} loaded rollers"]
+
+
+def fault_lines(run) -> list[str]:
+    """The fault section of a run with rehearsed faults (`analysis.fault_records`), else none."""
+    if not run.faults or run.plc is None:
+        return []
+    return reaction_lines(run.faults, run.plc.stamps_ns, run.plc.values["mode"], run.custom_data)
 
 
 def write_analysis(analysis: Analysis, out_dir: Path) -> list[Path]:

@@ -15,6 +15,7 @@ module     verb
 ``play``       ``tbm-rig play``: play a bag into the graph
 ``record``     ``tbm-rig record``: record topics to a bag
 ``bridge``     ``tbm-rig bridge``: serve the rig's topics live to Foxglove / Lichtblick
+``hil``        ``tbm-rig hil check NODE``: judge a device against the topic contract
 ``_common``    what every verb shares (parsers, one-line errors)
 ========== ==================================================================
 
@@ -37,7 +38,7 @@ import signal
 from tbm_rig_ros.cli._common import run_verb
 
 VERBS = ("up", "experiment", "analyse", "calibrate", "model", "dynamics", "fit", "bag", "play", "record",
-         "bridge")
+         "bridge", "hil")
 
 
 def main(argv: list[str] | None = None) -> int:

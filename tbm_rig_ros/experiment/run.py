@@ -28,6 +28,7 @@ from tbm_rig_ros.launch.split import start_gate
 from tbm_rig_ros.model.fingerprint import recorded_model, simulator_parameters
 from tbm_rig_ros.model.profiles import Profile
 from tbm_rig_ros.plc import Program, load_program
+from tbm_rig_ros.plc.faults import LEAD_TICKS_KEY, STEP_KEY, Fault, faults_text
 
 DEFAULT_GRAPH = resources.files("tbm_rig_ros") / "graphs" / "rig.yaml"
 DEFAULT_PROGRAM = resources.files("tbm_rig_ros") / "programs" / "default.yaml"
@@ -71,11 +72,28 @@ def prepare_graph(graph: GraphSpec, bag_path: Path, program: Program, profile: P
     graph = select_sensors(graph, program.sensors)
     vibration = _simulator_setting(graph.node("bearing_sim"), "vibration_model")
     custom = [f"program={program.name}", f"model_profile={profile.value}", f"vibration_model={vibration}"]
+    if program.faults:   # what the fault section's bounds follow (`analysis.fault_records`)
+        step_s = _simulator_setting(graph.node("bearing_sim"), "step_sec")
+        custom += [f"{LEAD_TICKS_KEY}={lead_ticks}", f"{STEP_KEY}={step_s}"]
     graph = graph.with_parameters("recorder", {"output": str(bag_path), "custom_data": custom})
+    graph = with_faults(graph, program.faults)
     graph = with_plc_lead(graph, lead_ticks)
     graph = graph.with_parameters("bearing_sim", {"autostart": False, "real_time_factor": 0.0,
                                                   "profile": profile.value, **start_gate(graph)})
     return with_model_record(graph)
+
+
+def with_faults(graph: GraphSpec, faults: tuple[Fault, ...]) -> GraphSpec:
+    """Each node a fault targets gets its faults (its ``faults`` parameter, `nodes.fault_injection`:
+    rig times from the programme's start), and the recorder records their start and end events
+    (`contract.FAULTS`)."""
+    for target in sorted({f.target for f in faults}):
+        graph = graph.with_parameters(target, {"faults": faults_text([f for f in faults if f.target == target])})
+    if faults and "recorder" in graph.node_names:
+        topics = list(graph.node("recorder").parameters.get("topics", []))
+        if contract.FAULTS not in topics:
+            graph = graph.with_parameters("recorder", {"topics": [*topics, contract.FAULTS]})
+    return graph
 
 
 def with_model_record(graph: GraphSpec) -> GraphSpec:

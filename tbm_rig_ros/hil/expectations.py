@@ -10,6 +10,7 @@ probe, `contract.BODY_PROBE`). A graph that sets other values passes them in.
 from __future__ import annotations
 
 import enum
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 from tbm_rig_ros import contract
@@ -64,3 +65,37 @@ def expectation(role: str, module: str, *, sample_rate_hz: float | None = None,
     watch = ProbeWatch() if probe_timeout_s is None else ProbeWatch(timeout_s=probe_timeout_s)
     timeout_ns = watch.timeout_ns if role == contract.BODY_PROBE else None
     return replace(head, period_ns=probe.sample_period_ns, probe_timeout_ns=timeout_ns)
+
+
+def sensor_nodes(nodes: Iterable[contract.NodeLike]) -> dict[str, contract.NodeLike]:
+    """{label: node} of a graph's sensor nodes (`contract.Role.sensor`): the roles a device can take."""
+    return {getattr(node, "label", node.name): node for node in nodes if contract.role(node.module).sensor}
+
+
+@dataclass(frozen=True)
+class GraphRole:
+    """What `tbm-rig hil check` watches for a role of a graph: the expectation, with the topic as
+    the graph's node would publish it, and the PLC's state topic of the same rig."""
+
+    expectation: Expectation
+    plc_topic: str
+
+
+def graph_role(nodes: Sequence[contract.NodeLike], label: str, graph_name: str = "") -> GraphRole:
+    """The role of the sensor node labelled `label` with the graph's parameters (its sample rate or
+    period, the simulator's step, the PLC's probe timeout); `HilInputError` naming the allowed roles."""
+    roles = sensor_nodes(nodes)
+    if label not in roles:
+        raise HilInputError(f"check NODE={label!r} refused: allowed a sensor node of graph {graph_name!r}, "
+                            f"{', '.join(sorted(roles)) or '(none)'}")
+    node = roles[label]
+    settings = {"sample_rate_hz": node.parameters.get("sample_rate_hz"),
+                "sample_period_s": node.parameters.get("sample_period_sec")}
+    for other in nodes:
+        if other.module == contract.BEARING_SIM:
+            settings["step_s"] = other.parameters.get("step_sec")
+        if other.module == contract.PLC:
+            settings["probe_timeout_s"] = other.parameters.get("probe_timeout_sec")
+    exp = expectation(node.name, str(node.module), **{k: v for k, v in settings.items() if v is not None})
+    (topic, _type_name), = contract.published(node, sim_time=False)
+    return GraphRole(replace(exp, topic=topic), contract.in_namespace(node.namespace, contract.PLC_STATE))

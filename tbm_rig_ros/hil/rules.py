@@ -113,6 +113,8 @@ def publishers(exp: Expectation, obs: Observations) -> Verdict:
 
 
 def message_type(exp: Expectation, obs: Observations) -> Verdict:
+    if not obs.type_names and not obs.publishers:   # the publishers rule says it
+        return Verdict("type", Level.WARN, "not judged: no publisher", exp.type_name)
     ok = obs.type_names == (exp.type_name,)
     return Verdict("type", Level.PASS if ok else Level.FAIL, ", ".join(obs.type_names) or "no type", exp.type_name)
 
@@ -123,22 +125,33 @@ def qos(exp: Expectation, obs: Observations) -> Verdict:
     if not obs.publishers:
         return Verdict("qos", Level.WARN, "not judged: no publisher", allowed)
     worst = max(_qos_level(want, p) for p in obs.publishers)
-    offered = "; ".join(f"{p.node} offers {p.reliability}, {p.durability}, {p.history} depth {p.depth}"
-                        for p in obs.publishers)
+    offered = "; ".join(f"{p.node} offers {p.reliability}, {p.durability}, " + _history(p) for p in obs.publishers)
     return Verdict("qos", worst, offered, allowed)
+
+
+HISTORY_UNSEEN = "unknown"
+"""The history a reader sees of another process's writer: DDS discovery carries a writer's
+reliability and durability but not its history or depth (Fast DDS reports "unknown", depth 0)."""
+
+
+def _history(offered) -> str:
+    if offered.history == HISTORY_UNSEEN:
+        return "history not visible over DDS"
+    return f"{offered.history} depth {offered.depth}"
 
 
 def _qos_level(want, offered) -> Level:
     """Reliability or durability below the contract's cannot match its readers (the PLC reads the
     probe reliable): FAIL. More than asked (transient_local) or a shallower history than the
-    simulated nodes' (a reliable writer then drops what a slow reader has not acknowledged): WARN."""
+    simulated nodes' (a reliable writer then drops what a slow reader has not acknowledged): WARN.
+    A history the graph does not report (`HISTORY_UNSEEN`: another process's writer) is not judged."""
     if offered.reliability != want.reliability:
         return Level.FAIL
     if offered.durability != want.durability:
         return Level.FAIL if want.durability == "transient_local" else Level.WARN
     if offered.history == "keep_last" and offered.depth < want.depth:
         return Level.WARN
-    return Level.PASS if offered.history in ("keep_last", "keep_all") else Level.WARN
+    return Level.PASS if offered.history in ("keep_last", "keep_all", HISTORY_UNSEEN) else Level.WARN
 
 
 def messages(exp: Expectation, obs: Observations) -> Verdict:

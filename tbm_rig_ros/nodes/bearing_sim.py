@@ -7,7 +7,9 @@ PLC's states up to t+dt (one stamped t+dt or later) and steps with the latest st
 every run is deterministic whatever the speed-up. A PLC that ticks ahead (its `lead_ticks`) has
 them there already; one that ticks per `/clock` answers each clock; `real_time_factor` (0 = as fast
 as possible, 1 = wall clock) caps the pace. For hardware in the loop set `publish_clock:=false`,
-`lockstep_plc:=false`, `real_time_factor:=1.0`: stamps are then wall-clock time.
+`lockstep_plc:=false`, `real_time_factor:=1.0`: stamps are then wall-clock time. Rehearsed
+faults on `bearing_sim` (its ``faults`` parameter, `nodes.fault_injection`) act on the true
+vibration every accelerometer reads, each channel alike (a dropout publishes no block).
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ from tbm_rig_ros.model.fingerprint import MODEL_HASH_KEY, model_hash, simulator_
 from tbm_rig_ros.model.profile_file import check_profile_file, load_profile_file
 from tbm_rig_ros.model.structure import load_structure_file
 from tbm_rig_ros import contract
+from tbm_rig_ros.hil.faults import Block
+from tbm_rig_ros.nodes.fault_injection import PARAMETER as FAULTS, FaultInjector, faults_spec
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
@@ -99,7 +103,7 @@ CLOCK_REPEAT_SEC = CLOCK_REPEAT_S  # wall time after which an unanswered /clock 
 class BearingSimNode(Node):
     def __init__(self, cli_args: list[str] | None = None) -> None:
         super().__init__("bearing_sim", cli_args=cli_args)
-        p = self.params = Parameters(self, SPECS)
+        p = self.params = Parameters(self, SPECS + [faults_spec(self.get_name())], on_change=self._on_change)
         self.publications = Publications(self)
         self.step_ns = round(p["step_sec"] * 1e9)
         base = RigParameters(sample_rate_hz=p["sample_rate_hz"], seed=p["seed"])
@@ -107,6 +111,7 @@ class BearingSimNode(Node):
                               initial_temperature_c=p["initial_temperature_c"],
                               dynamics=p["vibration_model"] == "dynamics", vibration=p["vibration"])
         self.offset_ns = 0 if p["publish_clock"] else time.time_ns()
+        self.faults = FaultInjector(self, p[FAULTS], VIBRATION_CHANNELS, origin_ns=self.offset_ns)  # its rig time 0
         self.plc: PlcState | None = None              # the PLC state the next step uses
         self.plc_ahead: collections.deque[PlcState] = collections.deque()  # lockstep: stamped later
         self.running = False
@@ -145,6 +150,10 @@ class BearingSimNode(Node):
                                    + f"; bearing path factor {structure.bearing_path_factor:g}; {structure.provenance})")
         self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, p['vibration_model'])}")
         return params
+
+    def _on_change(self, name: str, value) -> None:
+        if name == FAULTS:
+            self.faults.set_faults(value)
 
     @property
     def now_ns(self) -> int:
@@ -246,7 +255,9 @@ class BearingSimNode(Node):
         result = self.model.step(self._operating_point(), self.step_ns * 1e-9)
         self.sequence += 1
         if self.model.vibration:
-            self.vib_pub.publish(self._vibration(start_ns, result))
+            vibration = self._vibration(start_ns, result)
+            if vibration is not None:
+                self.vib_pub.publish(vibration)
         self.state_pub.publish(self._state(result.snapshot))
         self._publish_clock()
         self._reset_wait()
@@ -274,14 +285,20 @@ class BearingSimNode(Node):
             ns_to_stamp(self.now_ns, msg.clock)
             self.clock_pub.publish(msg)
 
-    def _vibration(self, start_ns: int, result) -> VibrationBlock:
+    def _vibration(self, start_ns: int, result) -> VibrationBlock | None:
+        """The step's block, as the simulator's faults leave each channel; None: dropped."""
+        rate_hz = self.params["sample_rate_hz"]
+        channels = {name: self.faults.block(name, Block(start_ns, getattr(result, name), rate_hz))
+                    for name in VIBRATION_CHANNELS}
+        if any(block is None for block in channels.values()):
+            return None
         msg = VibrationBlock()
         ns_to_stamp(start_ns, msg.header.stamp)
         msg.header.frame_id = "cutter"
         msg.sequence = self.sequence
-        msg.sample_rate_hz = self.params["sample_rate_hz"]
-        msg.seat_x_mps2 = _float32(result.seat_x_mps2)
-        msg.disc_y_mps2 = _float32(result.disc_y_mps2)
+        msg.sample_rate_hz = rate_hz
+        msg.seat_x_mps2 = _float32(channels["seat_x_mps2"].samples)
+        msg.disc_y_mps2 = _float32(channels["disc_y_mps2"].samples)
         return msg
 
     def _state(self, snap) -> BearingState:
@@ -294,6 +311,7 @@ class BearingSimNode(Node):
         return msg
 
 
+VIBRATION_CHANNELS = ("seat_x_mps2", "disc_y_mps2")
 STATE_FIELDS = [f for f in BearingState.get_fields_and_field_types() if f not in ("header", "sequence")]
 
 

@@ -2,7 +2,8 @@
 
 Data-driven: one `AccelBlock` per `VibrationBlock` received, with the same sequence number, so a
 block lost on the radio (or by DDS) leaves a visible gap. A real DH5980 bridge replaces this node
-by publishing `tbm_rig_msgs/AccelBlock` on the same topic.
+by publishing `tbm_rig_msgs/AccelBlock` on the same topic. Rehearsed faults (its ``faults``
+parameter, `nodes.fault_injection`) act on the measured blocks: a dropout leaves a sequence gap.
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ from rclpy.node import Node
 from tbm_rig_msgs.msg import AccelBlock, VibrationBlock
 
 from tbm_rig_ros import contract
+from tbm_rig_ros.hil.faults import Block
+from tbm_rig_ros.nodes.fault_injection import PARAMETER as FAULTS, FaultInjector, faults_spec
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
@@ -50,8 +53,9 @@ SPECS = [
 class Dh5980Node(Node):
     def __init__(self, cli_args: list[str] | None = None) -> None:
         super().__init__("dh5980", cli_args=cli_args)
-        self.params = p = Parameters(self, SPECS)
+        self.params = p = Parameters(self, SPECS + [faults_spec(self.get_name())], on_change=self._on_change)
         self.publications = Publications(self)
+        self.faults = FaultInjector(self, p[FAULTS], ("samples",))
         self.field = CHANNELS[p["channel"]]
         self.sensor: Dh5980 | None = None
         topic = p["output_topic"] or contract.in_node_namespace(contract.accel_topic(self.get_name()))
@@ -59,6 +63,10 @@ class Dh5980Node(Node):
         self.create_subscription(VibrationBlock, contract.in_node_namespace(contract.VIBRATION), self._on_block,
                                  DATA_QOS)
         self.lost = 0
+
+    def _on_change(self, name: str, value) -> None:
+        if name == FAULTS:
+            self.faults.set_faults(value)
 
     def _sensor_for(self, source_rate_hz: float) -> Dh5980:
         if self.sensor is None or self.sensor.config.source_rate_hz != source_rate_hz:
@@ -88,14 +96,17 @@ class Dh5980Node(Node):
             self.lost += 1
             return
         samples, first = measured
+        stamp_ns = stamp_to_ns(msg.header.stamp) + round(first * 1e9 / msg.sample_rate_hz)
+        faulted = self.faults.block("samples", Block(stamp_ns, samples, sensor.config.sample_rate_hz))
+        if faulted is None:
+            return
         out = AccelBlock()
-        ns_to_stamp(stamp_to_ns(msg.header.stamp) + round(first * 1e9 / msg.sample_rate_hz),
-                    out.header.stamp)
+        ns_to_stamp(faulted.stamp_ns, out.header.stamp)
         out.header.frame_id = self.params["channel"]
         out.sequence = msg.sequence
         out.sensor_id = self.params["serial"]
         out.sample_rate_hz = sensor.config.sample_rate_hz
-        out.samples_mps2 = array.array("f", samples.astype(np.float32).tobytes())
+        out.samples_mps2 = array.array("f", faulted.samples.astype(np.float32).tobytes())
         self.pub.publish(out)
 
 

@@ -3,7 +3,7 @@
     rclpy_qos(contract.DATA_QOS)           contract.Qos / bag.QosProfile → rclpy QoSProfile
     bag_qos_profiles(publishers)           what the graph reports → bag.QosProfile records
 
-`DATA_QOS`, `CLOCK_QOS`, `STATUS_QOS` and `REPORT_QOS` are the contract's profiles (`tbm_rig_ros.contract`)
+`DATA_QOS`, `CLOCK_QOS`, `STATUS_QOS`, `REPORT_QOS` and `FAULT_QOS` are the contract's profiles (`tbm_rig_ros.contract`)
 in rclpy's terms, for the nodes' publishers and subscriptions.
 """
 
@@ -65,3 +65,4 @@ DATA_QOS = rclpy_qos(contract.DATA_QOS)
 CLOCK_QOS = rclpy_qos(contract.CLOCK_QOS)
 STATUS_QOS = rclpy_qos(contract.STATUS_QOS)
 REPORT_QOS = rclpy_qos(contract.REPORT_QOS)
+FAULT_QOS = rclpy_qos(contract.FAULT_QOS)

@@ -2,7 +2,8 @@
 
 Data-driven on `/rig/bearing/state`: readings fall on a fixed grid of rig time
 (`sample_period_sec`), published as `sensor_msgs/Temperature` (°C, variance = noise²). A real
-probe replaces this node by publishing the same type on the same topic.
+probe replaces this node by publishing the same type on the same topic. Rehearsed faults (its
+``faults`` parameter, `nodes.fault_injection`) act on the readings: a silent probe publishes none.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from sensor_msgs.msg import Temperature
 from tbm_rig_msgs.msg import BearingState
 
 from tbm_rig_ros import contract
+from tbm_rig_ros.nodes.fault_injection import PARAMETER as FAULTS, FaultInjector, faults_spec
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
@@ -31,8 +33,9 @@ SPECS = [
 class ThermoNode(Node):
     def __init__(self, cli_args: list[str] | None = None) -> None:
         super().__init__("thermo_body", cli_args=cli_args)
-        p = self.params = Parameters(self, SPECS)
+        p = self.params = Parameters(self, SPECS + [faults_spec(self.get_name())], on_change=self._on_change)
         self.publications = Publications(self)
+        self.faults = FaultInjector(self, p[FAULTS], ("reading",))
         self.probe = ThermoProbe(ThermoConfig(
             sample_period_s=p["sample_period_sec"], time_constant_s=p["time_constant_sec"],
             noise_rms_c=p["noise_rms_c"], resolution_c=p["resolution_c"], seed=p["seed"]))
@@ -42,9 +45,17 @@ class ThermoNode(Node):
         self.create_subscription(BearingState, contract.in_node_namespace(contract.BEARING_STATE), self._on_state,
                                  DATA_QOS)
 
+    def _on_change(self, name: str, value) -> None:
+        if name == FAULTS:
+            self.faults.set_faults(value)
+
     def _on_state(self, msg: BearingState) -> None:
         for stamp_ns, reading_c in self.probe.update(stamp_to_ns(msg.header.stamp),
                                                      msg.body_temperature_c):
+            faulted = self.faults.reading("reading", stamp_ns, reading_c)
+            if faulted is None:
+                continue
+            stamp_ns, reading_c = faulted
             out = Temperature()
             ns_to_stamp(stamp_ns, out.header.stamp)
             out.header.frame_id = "cutter_body"

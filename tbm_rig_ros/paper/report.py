@@ -40,6 +40,7 @@ import tbm_rig_ros.paper.vibration as vib
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.holds import Hold, find_holds
 from tbm_rig_ros.analysis.recorded import RecordedRun, load_run
+from tbm_rig_ros.analysis.report import fault_lines
 from tbm_rig_ros.analysis.recorded_model import model_check
 from tbm_rig_ros.analysis.replay import (AS_RECORDED, WITHOUT_FIT_AND_THERMAL, WITHOUT_INTERFERENCE, ModelReplay,
                                          run_parameters, uses_dynamics, vibration_parameters)
@@ -316,10 +317,12 @@ def _streamed_where_needed(jobs: list[ReplayJob], bags: dict[str, BagSummary], b
 
 def _bags_section(bags: Sequence[BagSummary]) -> Section:
     """What every bag says of itself: where an incomplete one stopped, whether its model is the
-    replay's (`analysis.recorded_model`), and its topics' gaps."""
+    replay's (`analysis.recorded_model`), its rehearsed faults and the PLC's reactions
+    (`analysis.report.fault_lines`), and its topics' gaps."""
     stopped = [f"{b.name}: {b.run.stopped.describe()}" for b in bags if b.run.stopped]
     models = [f"{b.name}: {line}" for b in bags if (line := model_check(b.run, b.model.params).finding())]
-    return Section(rows=tuple(_data_rows(bags)), findings=tuple(stopped + models))
+    faults = [f"{b.name}: {line.strip()}" for b in bags for line in fault_lines(b.run)]   # rehearsed faults
+    return Section(rows=tuple(_data_rows(bags)), findings=tuple(stopped + models + faults))
 
 
 def _data_rows(bags: Sequence[BagSummary]) -> list[PaperRow]:

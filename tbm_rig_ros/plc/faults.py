@@ -20,6 +20,7 @@ standard library only. Times are integer nanoseconds of rig time.
 from __future__ import annotations
 
 import enum
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -166,6 +167,59 @@ def fault_as_dict(fault: Fault) -> dict[str, Any]:
                             "at_s": fault.start_rig_ns / 1e9, "duration_s": fault.duration_ns / 1e9}
     optional = {"magnitude": fault.magnitude, "offset_s": fault.offset_ns / 1e9, "skew_ppm": fault.skew_ppm}
     return {**head, **{k: v for k, v in optional.items() if v}}
+
+
+LEAD_TICKS_KEY = "plc_lead_ticks"
+STEP_KEY = "sim_step_sec"
+"""The bag's custom data a run with rehearsed faults carries (`tbm-rig experiment`): the PLC's lead
+and the simulator's step, which its reaction bound follows (`plc.lead`)."""
+
+FAULT_FIELD = "fault"
+EVENT_FIELD = "event"
+EVENTS = {"start": True, "end": False}
+"""A fault's start or end as a bag records it (a `contract.FAULTS` message's key-values): the
+fault in `fault_as_dict`'s form as JSON under FAULT_FIELD, and "start" or "end" under EVENT_FIELD;
+the message's stamp is the event's rig time."""
+
+
+def fault_record(fault: Fault, starts: bool) -> dict[str, str]:
+    """The key-values of one fault event (`FAULT_FIELD`, `EVENT_FIELD`)."""
+    return {EVENT_FIELD: "start" if starts else "end", FAULT_FIELD: json.dumps(fault_as_dict(fault), sort_keys=True)}
+
+
+def parse_fault_record(values: dict[str, str]) -> tuple[Fault, bool]:
+    """(the fault, whether it starts) of a recorded event's key-values; `PlcInputError` naming the field."""
+    event = values.get(EVENT_FIELD)
+    if event not in EVENTS:
+        raise _refuse("fault event", f"{EVENT_FIELD}={event!r} refused: allowed {list(EVENTS)}")
+    try:
+        raw = json.loads(values.get(FAULT_FIELD, ""))
+    except json.JSONDecodeError as exc:
+        raise _refuse("fault event", f"{FAULT_FIELD}={values.get(FAULT_FIELD)!r} is not JSON: {exc}") from None
+    return parse_fault("fault event", raw), EVENTS[event]
+
+
+def parse_faults(text: str, target: str) -> tuple[Fault, ...]:
+    """A node's ``faults`` parameter: a JSON list of ``faults:`` entries of a programme, each
+    targeting the node `target` ("" or "[]": none); `PlcInputError` naming the entry and field."""
+    if not text.strip():
+        return ()
+    try:
+        raw = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise _refuse("faults", f"{text!r} refused: not a JSON list of faults ({exc})") from None
+    if not isinstance(raw, list):
+        raise _refuse("faults", f"{text!r} refused: allowed a JSON list of faults (kind, target, at_s, duration_s)")
+    faults = tuple(parse_fault(f"faults[{i}]", entry) for i, entry in enumerate(raw))
+    for index, fault in enumerate(faults):
+        if fault.target != target:
+            raise _refuse(f"faults[{index}]", f"target={fault.target!r} refused: allowed {target!r}, this node")
+    return faults
+
+
+def faults_text(faults: Sequence[Fault]) -> str:
+    """The ``faults`` parameter that `parse_faults` reads back: the faults as a JSON list."""
+    return json.dumps([fault_as_dict(f) for f in faults], sort_keys=True)
 
 
 def check_schedule(faults: Sequence[Fault], sensors: Sequence[str], duration_ns: int) -> None:

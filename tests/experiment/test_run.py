@@ -154,3 +154,39 @@ def test_rigs_of_different_models_record_no_single_hash_and_a_given_one_is_kept(
     assert _recorded(run.with_model_record(mixed)) == []
     given = rigs.with_parameters("recorder", {"custom_data": [f"{MODEL_HASH_KEY}=abc"]})
     assert _recorded(run.with_model_record(given)) == [f"{MODEL_HASH_KEY}=abc"]
+
+
+FAULT_PROGRAM = """
+name: rehearsal
+sensors: [dh5980_x, thermo_body]
+steps:
+  - {name: cut, thrust_n: 2000, speed_rpm: 20, duration_s: 10}
+faults:
+  - {kind: dropout, target: dh5980_x, at_s: 1, duration_s: 2}
+  - {kind: spike, target: bearing_sim, at_s: 2, duration_s: 0.1, magnitude: 20}
+  - {kind: silent, target: thermo_body, at_s: 4, duration_s: 5}
+"""
+
+
+def test_a_programmes_faults_reach_their_nodes_and_the_recorder_records_their_events(tmp_path):
+    from tbm_rig_ros import contract
+    from tbm_rig_ros.plc import parse_program
+    from tbm_rig_ros.plc.faults import parse_faults
+    program = parse_program(FAULT_PROGRAM)
+    graph = run.prepare_graph(load_graph(run.DEFAULT_GRAPH), tmp_path / "bag", program, Profile.PHYSICAL, 32)
+    for target in ("dh5980_x", "bearing_sim", "thermo_body"):
+        given = parse_faults(graph.node(target).parameters["faults"], target)
+        assert given == tuple(f for f in program.faults if f.target == target)
+    assert "faults" not in graph.node("plc").parameters
+    recorder = graph.node("recorder").parameters
+    assert recorder["topics"][-1] == contract.FAULTS
+    assert {"plc_lead_ticks=32", "sim_step_sec=0.05"} <= set(recorder["custom_data"])
+
+
+def test_a_programme_without_faults_leaves_the_graph_as_it_was(tmp_path):
+    from tbm_rig_ros import contract
+    graph = run.prepare_graph(load_graph(run.DEFAULT_GRAPH), tmp_path / "bag", load_program(run.DEFAULT_PROGRAM),
+                              Profile.PHYSICAL)
+    assert all("faults" not in node.parameters for node in graph.nodes)
+    assert contract.FAULTS not in graph.node("recorder").parameters["topics"]
+    assert not any(c.startswith("plc_lead_ticks=") for c in graph.node("recorder").parameters["custom_data"])

@@ -109,10 +109,19 @@ def test_a_loaded_rig_read_in_g_passes_when_the_operating_point_is_unknown():
     (PublisherQos("/d", "reliable", "volatile", "keep_last", 10), Level.WARN),
     (PublisherQos("/d", "reliable", "volatile", "keep_all", 0), Level.PASS),
     (PublisherQos("/d", "best_effort", "volatile", "keep_all", 0), Level.FAIL),
+    (PublisherQos("/d", "reliable", "volatile", "unknown", 0), Level.PASS),     # another process's writer
+    (PublisherQos("/d", "best_effort", "volatile", "unknown", 0), Level.FAIL),
 ])
 def test_qos_grades_each_policy(qos, level):
     obs = S.observe(S.accel_raw(), S.accel_expectation(), publishers=(qos,))
     assert _levels(S.accel_expectation(), obs)["qos"] is level
+
+
+def test_a_history_dds_does_not_carry_is_named_so():
+    unseen = PublisherQos("/d", "reliable", "volatile", "unknown", 0)
+    obs = S.observe(S.accel_raw(), S.accel_expectation(), publishers=(unseen,))
+    verdict = next(v for v in judge(S.accel_expectation(), obs) if v.rule == "qos")
+    assert verdict.measured == "/d offers reliable, volatile, history not visible over DDS"
 
 
 def test_two_publishers_fail_naming_both():

@@ -92,3 +92,37 @@ def test_the_mapping_form_round_trips_and_describes():
     assert parse_fault("again", fault_as_dict(fault)) == fault
     assert fault.describe() == "clock_skew of -0.5 s, 0 ppm on thermo_body at 3 s for 2 s"
     assert fault.active(3 * 10**9) and not fault.active(5 * 10**9) and fault.active(13 * 10**9, origin_ns=10**10)
+
+
+# --- a node's `faults` parameter and a bag's fault events -------------------------------------
+
+def test_a_nodes_faults_parameter_survives_as_text():
+    from tbm_rig_ros.plc.faults import faults_text, parse_faults
+    program = _with("{kind: dropout, target: dh5980_x, at_s: 10, duration_s: 2}",
+                    "{kind: clock_skew, target: dh5980_x, at_s: 20, duration_s: 5, offset_s: 0.2, skew_ppm: 50}")
+    assert parse_faults(faults_text(program.faults), "dh5980_x") == program.faults
+    assert parse_faults("", "dh5980_x") == () and parse_faults("[]", "dh5980_x") == ()
+
+
+@pytest.mark.parametrize("text, message", [
+    ('[{"kind": "dropout", "target": "dh5980_y", "at_s": 1, "duration_s": 1}]',
+     "faults[0]: target='dh5980_y' refused: allowed 'dh5980_x', this node"),
+    ("{kind: dropout}", "faults: '{kind: dropout}' refused: not a JSON list of faults"),
+    ('{"kind": "dropout"}', "refused: allowed a JSON list of faults"),
+    ('[{"kind": "dropout", "target": "dh5980_x", "at_s": 1, "duration_s": -1}]',
+     "faults[0]: duration_s=-1 s refused: allowed > 0"),
+])
+def test_a_bad_faults_parameter_is_refused_naming_entry_and_field(text, message):
+    from tbm_rig_ros.plc.faults import parse_faults
+    with pytest.raises(PlcInputError, match=None) as refused:
+        parse_faults(text, "dh5980_x")
+    assert message in str(refused.value)
+
+
+def test_a_fault_event_round_trips_through_its_record():
+    from tbm_rig_ros.plc.faults import fault_record, parse_fault_record
+    fault = Fault(FaultKind.SPIKE, "thermo_body", 3 * 10**9, 10**9, magnitude=200.0)
+    assert parse_fault_record(fault_record(fault, True)) == (fault, True)
+    assert parse_fault_record(fault_record(fault, False)) == (fault, False)
+    with pytest.raises(PlcInputError, match="event='begin' refused: allowed"):
+        parse_fault_record({**fault_record(fault, True), "event": "begin"})
