@@ -8,30 +8,12 @@ here (`starts_ros`), and every other test runs where rcl cannot start (REFUSE_RO
 from __future__ import annotations
 
 import fcntl
-import itertools
 import os
 import threading
 
 import pytest
 
-_domains = itertools.count(0)
-# The tests' ROS_DOMAIN_IDs; the benchmarks use 130–229 (benchmarks/domains.py).
-TEST_DOMAIN_IDS = range(10, 130)
-
-
-def _worker() -> tuple[int, int]:
-    """(this pytest-xdist worker's index, how many workers); (0, 1) without xdist."""
-    name = os.environ.get("PYTEST_XDIST_WORKER", "")   # gw0, gw1, …
-    count = max(1, int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")))
-    return (int(name[2:]) % count if name.startswith("gw") else 0), count
-
-
-def unique_domain_id() -> int:
-    """A ROS_DOMAIN_ID no other test of this session uses: each xdist worker has its own share of
-    TEST_DOMAIN_IDS, cycled from a start derived from the pid."""
-    index, count = _worker()
-    share = len(TEST_DOMAIN_IDS) // count
-    return TEST_DOMAIN_IDS.start + index * share + (os.getpid() * 7 + next(_domains)) % share
+from domain_ids import TEST_DOMAIN_IDS, unique_domain_id  # noqa: F401  (one counter: see domain_ids)
 
 
 ROS_FIXTURES = frozenset({"ros_env", "ros_probe"})

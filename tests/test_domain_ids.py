@@ -35,3 +35,13 @@ def test_each_xdist_worker_has_domains_of_its_own(monkeypatch):
     assert not drawn["gw0"] & drawn["gw1"]
     assert all(d in TEST_DOMAIN_IDS for ids in drawn.values() for d in ids)
     assert min(len(ids) for ids in drawn.values()) == len(TEST_DOMAIN_IDS) // 2
+
+
+def test_every_way_of_importing_it_shares_one_counter():
+    """`from conftest import unique_domain_id` (a second copy of conftest, beside pytest's own)
+    and `domain_ids` hand out consecutive domains from one counter, never the same one twice."""
+    import conftest
+    import domain_ids
+    assert conftest.unique_domain_id is domain_ids.unique_domain_id
+    taken = [f() for _ in range(20) for f in (conftest.unique_domain_id, domain_ids.unique_domain_id)]
+    assert len(set(taken)) == len(taken)

@@ -100,7 +100,8 @@ def run_suite(tmp_path: Path, marker: str) -> dict[str, str | None]:
     """The throwaway suite, with this conftest, run with `-m marker`: {test: None (passed) or its
     failure text}; deselected tests are absent."""
     (tmp_path / "tests").mkdir()
-    shutil.copy(TESTS / "conftest.py", tmp_path / "tests" / "conftest.py")
+    for helper in ("conftest.py", "domain_ids.py"):
+        shutil.copy(TESTS / helper, tmp_path / "tests" / helper)
     (tmp_path / "tests" / "test_suite.py").write_text(SUITE)
     (tmp_path / "pytest.ini").write_text(textwrap.dedent("""\
         [pytest]
