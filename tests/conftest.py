@@ -110,6 +110,16 @@ def _one_graph_at_a_time(request, tmp_path_factory):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _result_cache_dir(tmp_path_factory):
+    """The session's result cache (`paper.result_cache`: model dynamics, sensitivity) is a temporary
+    directory, in this process and in every child it starts: no test reads or writes ~/.cache. A
+    test that needs an empty cache sets TBM_RIG_CACHE_DIR to a directory of its own."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("TBM_RIG_CACHE_DIR", str(tmp_path_factory.mktemp("result_cache")))
+        yield
+
+
 @pytest.fixture
 def ros_env(monkeypatch) -> dict[str, str]:
     """Environment for child processes and for rclpy in this process: own domain, localhost."""

@@ -13,6 +13,7 @@ and it is carried in the result so a reported order amplitude always states its 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
@@ -55,6 +56,25 @@ def _window_name(window) -> str:
     return window
 
 
+WINDOW_CACHE_MAX_SAMPLES = 1 << 20
+"""Windows up to this length (8 MB) are kept, at most 4 of them: the report takes many spectra of
+records of equal length; a longer one is computed each time (the memory budget's holds)."""
+
+
+def _window(name: str, size: int) -> np.ndarray:
+    """`scipy.signal.get_window(name, size, fftbins=True)` (read-only when kept)."""
+    if size > WINDOW_CACHE_MAX_SAMPLES:
+        return scipy.signal.get_window(name, size, fftbins=True)
+    return _kept_window(name, size)
+
+
+@lru_cache(maxsize=4)
+def _kept_window(name: str, size: int) -> np.ndarray:
+    win = scipy.signal.get_window(name, size, fftbins=True)
+    win.setflags(write=False)
+    return win
+
+
 def amplitude_spectrum(x, sample_rate_hz: float, window: str = "hann") -> Spectrum:
     """Single-sided amplitude spectrum of `x`, corrected for the window's coherent gain.
 
@@ -67,7 +87,7 @@ def amplitude_spectrum(x, sample_rate_hz: float, window: str = "hann") -> Spectr
     """
     sig = checks.series("x", x)
     fs = checks.positive("sample_rate_hz", sample_rate_hz)
-    win = scipy.signal.get_window(_window_name(window), sig.size, fftbins=True)
+    win = _window(_window_name(window), sig.size)
     n = scipy.fft.next_fast_len(sig.size, real=True)
     amp = np.abs(scipy.fft.rfft(sig * win, n)) / np.sum(win)
     amp[1:] *= 2.0
@@ -155,7 +175,7 @@ def complex_amplitudes(x, sample_rate_hz: float, frequencies_hz: Sequence[float]
     if freqs.size == 0 or not np.all(np.isfinite(freqs)) or np.any(freqs <= 0.0) or np.any(freqs > fs / 2):
         raise AnalysisError(f"argument 'frequencies_hz' must be a non-empty sequence in (0, {fs / 2:g}] Hz "
                             f"(Nyquist); got {frequencies_hz!r}")
-    win = scipy.signal.get_window(_window_name(window), sig.size, fftbins=True)
+    win = _window(_window_name(window), sig.size)
     return 2.0 * _dft_at(sig * win, fs, freqs) / np.sum(win)
 
 

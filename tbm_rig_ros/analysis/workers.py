@@ -17,10 +17,11 @@ job, or a pool of one worker, runs here without a process.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from multiprocessing.context import BaseContext
-from typing import Callable, Iterator, Sequence, TypeVar
+from typing import Callable, ContextManager, Iterator, Sequence, TypeVar
 
 from tbm_rig_ros.analysis.errors import AnalysisError
 
@@ -43,6 +44,11 @@ class WorkerPool:
             raise AnalysisError(f"workers: expected an integer >= 1, got {workers!r}")
         self.workers = workers
         self._pool: ProcessPoolExecutor | None = None
+
+    @property
+    def running(self) -> bool:
+        """Its processes have started (a batch of two or more jobs ran) and not yet been closed."""
+        return self._pool is not None
 
     def completed(self, function: Callable[[J], R], jobs: Sequence[J]) -> Iterator[tuple[int, R]]:
         """(index in `jobs`, `function(job)`) for every job as it finishes; a job's error is
@@ -86,3 +92,11 @@ def parallel_map(function: Callable[[J], R], jobs: Sequence[J], workers: int | W
         return workers.map(function, jobs)
     with WorkerPool(max(1, min(workers, len(jobs)))) as pool:
         return pool.map(function, jobs)
+
+
+def pool_for(workers: int, shared: WorkerPool | None = None) -> ContextManager[WorkerPool]:
+    """`shared` (an open pool, left open) when it has `workers` processes, else a pool of `workers`
+    of its own for the ``with`` block: one caller's pool serves the batches of another."""
+    if shared is not None and shared.workers == workers:
+        return contextlib.nullcontext(shared)
+    return WorkerPool(workers)

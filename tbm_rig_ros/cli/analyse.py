@@ -31,12 +31,22 @@ def register(sub) -> argparse.ArgumentParser:
                      help="paper report: Sobol' base samples of the model's sensitivity over the assumed ranges "
                           "(the claims over the ranges and the Assumptions section; a power of 2, default 32: "
                           "1-3 minutes on two cores the first time, then cached; 0 leaves it out)")
+    add_no_cache(ana)
     ana.add_argument("--memory-mb", type=int, default=1024,
                      help="resident memory the analysis may use, MiB (default 1024; 256-1048576): bounds the "
                           "chunks signals are read and filtered in, whatever the bag's length; the paper report "
                           "shares it between the processes that read several bags")
     ana.set_defaults(func=run)
     return ana
+
+
+def add_no_cache(parser: argparse.ArgumentParser) -> None:
+    """``--no-cache``, the same for `tbm-rig analyse` and `tbm-rig experiment paper`."""
+    parser.add_argument("--no-cache", action="store_true",
+                        help="paper report: compute the model-only parts (model dynamics, the sweep's deterministic "
+                             "rows, the sensitivity) now, neither reading nor writing the cache (default: read them "
+                             "from the user's cache dir, $TBM_RIG_CACHE_DIR or ~/.cache/tbm-rig, if stored there "
+                             "for these parameters, code and version)")
 
 
 def run(args) -> int:
@@ -53,30 +63,34 @@ def run(args) -> int:
         if args.model_seeds == 1 or args.model_seeds < 0:
             raise UsageError(f"--model-seeds {args.model_seeds} refused: 0 (leave the section out) or >= 2")
         return paper_report(args.bag, args.out or Path("runs/paper_report"), args.model_seeds, budget,
-                            args.sensitivity_samples)
+                            args.sensitivity_samples, use_cache=not args.no_cache)
     return single_bag(args.bag[0], args.out, args.profile_file, args.rig, budget)
 
 
-def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None, sensitivity_samples: int = 32) -> int:
+def paper_report(bags: list[Path], out: Path, model_seeds: int = 8, budget=None, sensitivity_samples: int = 32,
+                 use_cache: bool = True) -> int:
     """Build the paper report from ``bags`` into ``out``; print its rows with a published number.
     ``model_seeds``: chipping seeds of the model-dynamics section (0: none). ``budget``: the
     ``MemoryBudget`` of ``--memory-mb`` (default 1024 MiB); several bags are read on both cores.
-    ``sensitivity_samples``: Sobol' base samples of the sensitivity over the assumed ranges (0: none)."""
+    ``sensitivity_samples``: Sobol' base samples of the sensitivity over the assumed ranges (0: none).
+    ``use_cache`` False (``--no-cache``): the model-only parts computed now, the cache left alone."""
     from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET
     from tbm_rig_ros.paper.report import ModelDynamicsOptions, build_paper_report
     from tbm_rig_ros.paper.rows import rows_text
     options = ModelDynamicsOptions(seeds=tuple(range(model_seeds))) if model_seeds else None
     say = lambda m: print(f"[analyse] {m}", flush=True)  # noqa: E731
     design = _design(sensitivity_samples)
-    bands = None if design is None else (lambda: _sensitivity(design, say))
+    bands = None if design is None else (lambda: _sensitivity(design, say, use_cache))
     report = build_paper_report(bags, out, progress=say, model_dynamics=options, budget=budget or DEFAULT_BUDGET,
-                                sensitivity=bands)
+                                sensitivity=bands, use_cache=use_cache)
     with_paper = [r for r in report.rows if r.paper is not None]
     print(f"[analyse] {len(with_paper)} of {len(report.rows)} comparison rows carry a published number "
           f"(all rows: {out / 'tables' / 'comparison.csv'}):")
     print(rows_text(with_paper))
     for line in report.findings + report.not_compared:
         print(f"[analyse] {line}")
+    for status in report.cache:
+        print(f"[analyse] {status.text()}")
     print(f"[analyse] wrote {len(report.paths)} files; report: {out / 'report.html'}")
     return 0
 
@@ -93,10 +107,10 @@ def _design(samples: int):
         raise UsageError(f"--sensitivity-samples {samples} refused: {exc} (or 0 to leave it out)") from None
 
 
-def _sensitivity(design, say):
-    """The physical profile's sensitivity over the assumed ranges (cached)."""
+def _sensitivity(design, say, use_cache: bool = True):
+    """The physical profile's sensitivity over the assumed ranges (cached unless ``use_cache`` is False)."""
     from tbm_rig_ros.paper.sensitivity import sensitivity
-    result = sensitivity("physical", design, progress=say)
+    result = sensitivity("physical", design, use_cache=use_cache, progress=say)
     say(f"sensitivity over the assumed ranges: {'cached' if result.cached else f'{result.seconds:.0f} s'}")
     return result
 

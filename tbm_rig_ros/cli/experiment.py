@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 from tbm_rig_ros.cli._common import exit_code, profile_choices
-from tbm_rig_ros.cli.analyse import paper_report, single_bag
+from tbm_rig_ros.cli.analyse import add_no_cache, paper_report, single_bag
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -32,6 +32,7 @@ def register(sub) -> argparse.ArgumentParser:
                      help="the PLC ticks up to N simulator steps ahead of /clock (default 32; 0 = "
                           "lockstep, one round trip per step): the same bags, and an interlock "
                           "acts within N + 1 steps of rig time")
+    add_no_cache(exp)
     exp.set_defaults(func=run)
     return exp
 
@@ -84,7 +85,7 @@ def _paper(args) -> int:
     # a failed run is an ExperimentError naming the run and its log: cli.main reports it
     results = run_paper(out, tuple(r.strip() for r in args.runs.split(",") if r.strip()), args.scale,
                         Profile(args.profile), timeout_s=args.timeout_s, lead_ticks=_lead_ticks(args))
-    code = paper_report([r.bag_path for r in results], out)
+    code = paper_report([r.bag_path for r in results], out, use_cache=not args.no_cache)
     print(f"[paper] done in {time.monotonic() - started:.1f} s wall; report: {out / 'report.html'}")
     return code
 

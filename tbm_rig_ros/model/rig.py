@@ -263,6 +263,7 @@ class RigModel:
         self._rate_num, self._rate_den = rate.numerator, rate.denominator * _NS_PER_S
         self._time_ns = 0
         self._last_loads: tuple[OperatingPoint, np.ndarray] | None = None
+        self._last_heat: tuple[OperatingPoint, np.ndarray, tuple[float, np.ndarray]] | None = None
 
     @property
     def time_ns(self) -> int:
@@ -282,6 +283,18 @@ class RigModel:
             return self._last_loads[1]
         return _quasi_static(op, self.params, self._temperatures_c, 0.0).roller_contact_loads_n
 
+    def _step_heat_w(self, op: OperatingPoint) -> tuple[float, np.ndarray]:
+        """`_heat_w` at the start of a step; the last step's value again when ``op`` and the roller
+        loads are the very same (the loads come from the quantised pair cache, read-only, so an
+        unchanged clearance step gives the same array: the same inputs of a pure function)."""
+        loads = self._roller_loads_n(op)
+        last = self._last_heat
+        if last is not None and last[1] is loads and last[0] == op:
+            return last[2]
+        heat = _heat_w(op, self.params, loads)
+        self._last_heat = (op, loads, heat)
+        return heat
+
     def _sample_index(self, time_ns: int) -> int:
         """First k with k / fs >= time_ns (exact integer arithmetic)."""
         return -((-time_ns * self._rate_num) // self._rate_den)
@@ -290,7 +303,7 @@ class RigModel:
         """Thermal and quasi-static state over one step: (end state, first and end sample index, end ns)."""
         dt_ns = round(require_in_range("duration_s", duration_s, 0.0, 86400.0) * _NS_PER_S)
         start_ns, end_ns = self._time_ns, self._time_ns + dt_ns
-        heat_total_w, heat_w = _heat_w(op, self.params, self._roller_loads_n(op))
+        heat_total_w, heat_w = self._step_heat_w(op)
         if dt_ns > 0:
             self._temperatures_c = self._network.step(self._temperatures_c, heat_w,
                                                       op.ambient_temperature_c, dt_ns)

@@ -20,5 +20,7 @@ Submodules import each other directly, never this `__init__`.
 | `dynamics_stats`   | peak, RMS and 1X-5X over chipping seeds (mean ± sd), tones by the coherent mean |
 | `dynamics_grid`    | `tbm-rig dynamics --json`: per speed and interference                    |
 | `model_dynamics`   | the paper report's section of the model's own Figs 12/13                 |
+| `model_sections`   | the report's model-only parts (model dynamics, the sweep's deterministic rows), cached |
+| `result_cache`, `section_json` | the user's cache of model-only results (key: parameters, code, version); rows and figures as JSON |
 | `plots`            | PNG figures and their CSV (matplotlib imported only when drawing)        |
 """

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from tbm_rig_ros.analysis.hold_signals import DEFAULT_ORDER_BASES, ORDERS, OrderBase
-from tbm_rig_ros.analysis.workers import WorkerPool
+from tbm_rig_ros.analysis.workers import WorkerPool, pool_for
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.model.dynamics import DynamicsConfig
 from tbm_rig_ros.paper.dynamics_figures import (FIG12_INTERFERENCE_UM, FIG12_SPEEDS_RPM, FIG13_DURATION_S,
@@ -123,15 +123,17 @@ def exponent_rows(rig: RigParameters) -> tuple[list[PaperRow], Figure]:
 
 
 def model_dynamics(rigs: dict[str, RigParameters], seeds: tuple[int, ...] = SEEDS,
-                   duration_s: float = FIG13_DURATION_S, workers: int = 2
+                   duration_s: float = FIG13_DURATION_S, workers: int | WorkerPool = 2
                    ) -> tuple[list[PaperRow], list[Figure], list[str]]:
     """Rows, figures and findings of the model's dynamics at the paper's cases, per profile (name ->
     parameters); the bearing exponent of the first (the bearing-path factor does not enter it).
-    One pool of `workers` processes serves every profile and interference (`analysis.workers`)."""
+    One pool of `workers` processes (or the open pool given) serves every profile and interference
+    (`analysis.workers`)."""
     rows: list[PaperRow] = []
     figures: list[Figure] = []
     findings: list[str] = []
-    with WorkerPool(workers) as pool:
+    with pool_for(workers.workers if isinstance(workers, WorkerPool) else workers,
+                  workers if isinstance(workers, WorkerPool) else None) as pool:
         points = {profile: vibration(rig, seeds, duration_s, pool, prefix=f"model_{profile}_")[1:]
                   for profile, rig in rigs.items()}
     for profile, (figs, stats) in points.items():

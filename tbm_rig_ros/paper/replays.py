@@ -26,7 +26,7 @@ from tbm_rig_ros.analysis.holds import Hold
 from tbm_rig_ros.analysis.recorded import RecordedRun
 from tbm_rig_ros.analysis.replay import ModelReplay, ReplayVariant, replay
 from tbm_rig_ros.analysis.streaming import Float64Spill, MemoryBudget
-from tbm_rig_ros.analysis.workers import parallel_map
+from tbm_rig_ros.analysis.workers import WorkerPool, parallel_map
 from tbm_rig_ros.model import ModelInputError, RigParameters
 from tbm_rig_ros.paper.hold_results import HoldResult, summarise
 from tbm_rig_ros.sensors import Dh5980, Dh5980Config
@@ -86,9 +86,10 @@ def vibration_samples(j: ReplayJob) -> int:
     return int((j.until_ns - int(j.run.plc.stamps_ns[0])) / 1e9 * j.params.sample_rate_hz) if j.vibration else 0
 
 
-def run_replays(jobs: list[ReplayJob], workers: int) -> dict[tuple[str, str], dict[str, ModelReplay | HoldReplay | ReplayFailure]]:
-    """key → {variant label → replay or failure}, in the jobs' order, in `workers` processes
-    (one for short histories, `PARALLEL_MIN_STEPS`)."""
+def run_replays(jobs: list[ReplayJob], workers: int | WorkerPool
+                ) -> dict[tuple[str, str], dict[str, ModelReplay | HoldReplay | ReplayFailure]]:
+    """key → {variant label → replay or failure}, in the jobs' order, in `workers` processes or an
+    open pool (here, in one process, for short histories: `PARALLEL_MIN_STEPS`)."""
     out: dict[tuple[str, str], dict[str, ModelReplay | HoldReplay | ReplayFailure]] = {}
     steps = sum(j.run.plc.stamps_ns.size for j in jobs)
     for j, result in zip(jobs, parallel_map(_one, jobs, workers if steps >= PARALLEL_MIN_STEPS else 1)):

@@ -44,14 +44,16 @@ from tbm_rig_ros.analysis.recorded_model import model_check
 from tbm_rig_ros.analysis.replay import (AS_RECORDED, WITHOUT_FIT_AND_THERMAL, WITHOUT_INTERFERENCE, ModelReplay,
                                          run_parameters, uses_dynamics, vibration_parameters)
 from tbm_rig_ros.analysis.streaming import DEFAULT_BUDGET, MEMORY_MB_RANGE, MemoryBudget
-from tbm_rig_ros.analysis.workers import WorkerPool
+from tbm_rig_ros.analysis.workers import WorkerPool, pool_for
 from tbm_rig_ros.model import RigParameters
 from tbm_rig_ros.paper.hold_results import HoldResult, cut_note, of_signal, summarise
+from tbm_rig_ros.paper.model_sections import model_dynamics_part, point_of, stability_rows
 from tbm_rig_ros.paper.replays import (HoldReplay, ReplayFailure, ReplayJob, StreamedHolds, job, run_replays,
                                        vibration_samples)
 from tbm_rig_ros.paper.plots import Figure
 from tbm_rig_ros.paper.published import PAPER_THERMAL
 from tbm_rig_ros.paper.report_files import write_report
+from tbm_rig_ros.paper.result_cache import CacheStatus
 from tbm_rig_ros.paper.rows import PaperRow
 from tbm_rig_ros.paper.sensitivity import SensitivityResult
 
@@ -69,6 +71,7 @@ class ModelDynamicsOptions:
 
 REPLAY_WORKERS = 2  # processes for the report's model replays (`paper.replays`)
 BAG_WORKERS = 2     # at most this many processes read and summarise bags (and never more than cores or bags)
+REPORT_WORKERS = 2  # the one pool the report's batches share (a batch of another size starts its own)
 
 
 @dataclass(frozen=True)
@@ -113,12 +116,15 @@ class Section:
     figures: tuple[Figure, ...] = ()
     findings: tuple[str, ...] = ()
     not_compared: tuple[str, ...] = ()
+    cache: tuple[CacheStatus, ...] = ()
+    """How its model-only parts came: read from the cache or computed now (`paper.model_sections`)."""
 
 
 def joined(parts: Sequence[Section]) -> Section:
     """The parts one after another, field by field."""
     return Section(tuple(r for p in parts for r in p.rows), tuple(f for p in parts for f in p.figures),
-                   tuple(f for p in parts for f in p.findings), tuple(n for p in parts for n in p.not_compared))
+                   tuple(f for p in parts for f in p.findings), tuple(n for p in parts for n in p.not_compared),
+                   tuple(c for p in parts for c in p.cache))
 
 
 @dataclass(frozen=True)
@@ -132,6 +138,8 @@ class PaperReport:
     paths: tuple[Path, ...] = ()
     sensitivity: SensitivityResult | None = None
     """The headline quantities over the assumed ranges (``paper.sensitivity``), if it was computed."""
+    cache: tuple[CacheStatus, ...] = ()
+    """Each cached part's status (model dynamics, the sweep's deterministic rows, the sensitivity)."""
 
 
 def _load(path: Path) -> tuple[RecordedRun, str, tuple[Hold, ...]]:
@@ -207,14 +215,14 @@ def bag_workers(bags: int, budget: MemoryBudget) -> int:
 
 
 def _summaries(bags: Sequence[Path], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...],
-               say: Progress) -> tuple[BagSummary, ...]:
+               say: Progress, shared: WorkerPool | None = None) -> tuple[BagSummary, ...]:
     """Every bag summarised, in the given order; in worker processes when there are several
     (`analysis.workers`, each with its share of the budget), one progress line per bag as it finishes."""
     workers = bag_workers(len(bags), budget)
     share = dataclasses.replace(budget, memory_mb=budget.memory_mb // workers)
     tasks = [_BagTask(Path(p), share, bases) for p in bags]
     results: dict[int, BagSummary] = {}
-    with WorkerPool(workers) as pool:
+    with pool_for(workers, shared) as pool:
         for done, (k, (summary, seconds)) in enumerate(pool.completed(_summarise, tasks), 1):
             results[k] = summary
             say(f"bag {done}/{len(bags)} {tasks[k].path}: {_bag_mb(tasks[k].path):.1f} MB in {seconds:.1f} s")
@@ -238,7 +246,8 @@ def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress |
                        order_bases: tuple[hs.OrderBase, ...] = hs.DEFAULT_ORDER_BASES,
                        model_dynamics: ModelDynamicsOptions | None = None,
                        budget: MemoryBudget = DEFAULT_BUDGET,
-                       sensitivity: Callable[[], SensitivityResult | None] | None = None) -> PaperReport:
+                       sensitivity: Callable[[], SensitivityResult | None] | None = None,
+                       use_cache: bool = True) -> PaperReport:
     """Analyse `bags`, write out_dir/report.html, out_dir/tables/*.csv, out_dir/figures/*.png.
     ``model_dynamics``: also the model's own Fig. 12/13 analysis at the paper's cases (with the
     default options 8 chipping seeds of 20 s per interference: about 20 s on two cores) when a bag
@@ -246,26 +255,39 @@ def build_paper_report(bags: Sequence[Path], out_dir: Path, progress: Progress |
     replays may use, whatever the bags' lengths (shared by the worker processes). ``sensitivity``:
     a function giving the model's headline quantities over the assumed ranges (``paper.sensitivity``),
     called once the bags are read: the claims table then says whether each verdict holds across them,
-    and a section shows the bands."""
+    and a section shows the bands. ``use_cache``: the model-only parts (the model dynamics, the sweep's
+    deterministic rows: `paper.model_sections`) are read from the user's cache if stored there, else
+    computed and stored; False computes them now and leaves the cache alone. The report says which
+    (`PaperReport.cache`). One pool of worker processes serves every batch (`REPORT_WORKERS`)."""
     say = progress or (lambda _msg: None)
     if not bags:
         raise AnalysisError("no bag given")
     bases = tuple(order_bases)
-    summaries = _summaries(bags, budget, bases, say)
+    with WorkerPool(REPORT_WORKERS) as pool:
+        summaries = _summaries(bags, budget, bases, say, pool)
+        whole = _sections(summaries, budget, bases, model_dynamics, use_cache, say, pool)
+        bands = None if sensitivity is None else sensitivity()
+        cache = whole.cache + ((bands.cache,) if bands is not None and bands.cache is not None else ())
+        report = PaperReport(summaries, whole.rows, whole.figures, whole.not_compared, whole.findings, bases,
+                             sensitivity=bands, cache=cache)
+        drawers = pool if pool.running else 1      # the PNGs in the pool's processes if they are up already
+        return dataclasses.replace(report, paths=tuple(write_report(report, Path(out_dir), drawers)))
+
+
+def _sections(summaries: tuple[BagSummary, ...], budget: MemoryBudget, bases: tuple[hs.OrderBase, ...],
+              options: ModelDynamicsOptions | None, use_cache: bool, say: Progress, pool: WorkerPool) -> Section:
+    """The replays in `pool`, then every section in order, joined."""
     jobs = _replay_jobs(summaries, budget, bases)
     say(f"{len(jobs)} model replays in {REPLAY_WORKERS} processes: "
         + ", ".join(f"{j.key[0]} {j.key[1]} ({j.variant.label}{', per hold' if j.streamed else ''})" for j in jobs))
-    replays = run_replays(jobs, REPLAY_WORKERS)
+    replays = run_replays(jobs, pool if pool.workers == REPLAY_WORKERS else REPLAY_WORKERS)
     with_role = {role: [b for b in summaries if role in b.roles] for role in ("temperature", "vibration", "sweep")}
     parts = [_bags_section(summaries), _temperature(with_role["temperature"], replays),
              _vibration(with_role["vibration"], replays, budget, bases),
-             _sweep(with_role["sweep"], replays, budget, bases)]
-    if model_dynamics is not None and any(b.run.accel for b in summaries):
-        parts.append(_model_dynamics(next(b for b in summaries if b.run.accel), model_dynamics, say))
-    whole = joined(parts)
-    report = PaperReport(summaries, whole.rows, whole.figures, whole.not_compared, whole.findings, bases,
-                         sensitivity=None if sensitivity is None else sensitivity())
-    return dataclasses.replace(report, paths=tuple(write_report(report, Path(out_dir))))
+             _sweep(with_role["sweep"], replays, budget, bases, use_cache, pool)]
+    if options is not None and any(b.run.accel for b in summaries):
+        parts.append(_model_dynamics(next(b for b in summaries if b.run.accel), options, say, use_cache, pool))
+    return joined(parts)
 
 
 def _bag_mb(path: Path) -> float:
@@ -440,7 +462,8 @@ def _cut_finding(case: vib.VibrationCase, budget: MemoryBudget) -> list[str]:
             f"the first {min(r.bounded_s for r in cut):.0f} s only"]
 
 
-def _sweep(bags: list[BagSummary], replays: Replays, budget: MemoryBudget, bases: tuple[hs.OrderBase, ...]) -> Section:
+def _sweep(bags: list[BagSummary], replays: Replays, budget: MemoryBudget, bases: tuple[hs.OrderBase, ...],
+           use_cache: bool = True, pool: WorkerPool | int = 1) -> Section:
     if not bags:
         return Section(not_compared=("speed sweep (Fig. 12): no bag with accelerometers and holds at several speeds",))
     parts = []
@@ -450,30 +473,44 @@ def _sweep(bags: list[BagSummary], replays: Replays, budget: MemoryBudget, bases
         if done:
             topic = sweep_topic(b.run)
             cases, said = _cases(b, list(range(len(b.holds))), done, budget, bases, stability_topic=topic)
-            parts += [said] + [_sweep_case(b, case, topic, bases) for case in cases]
+            model_rows, cache = _stability_rows(b, [c.hold for c in cases if c.topic == topic], use_cache, pool)
+            parts += [said, cache] + [_sweep_case(b, case, topic, bases, model_rows) for case in cases]
     return joined(parts)
 
 
-def _sweep_case(b: BagSummary, case: vib.VibrationCase, topic: str, bases: tuple[hs.OrderBase, ...]) -> Section:
-    """A sweep hold's order rows; at the stability topic also its stability rows and phase figure."""
+def _stability_rows(b: BagSummary, holds: list[Hold], use_cache: bool, pool: WorkerPool | int) -> tuple[dict, Section]:
+    """The deterministic model's rows at these holds (`paper.model_sections`, cached) and a Section
+    with their cache status; none for no hold."""
+    if not holds:
+        return {}, Section()
+    rows, status = stability_rows(b.model.params, holds, pool, use_cache)
+    return rows, Section(cache=(status,))
+
+
+def _sweep_case(b: BagSummary, case: vib.VibrationCase, topic: str, bases: tuple[hs.OrderBase, ...],
+                model_rows: dict) -> Section:
+    """A sweep hold's order rows; at the stability topic also its stability rows (the deterministic
+    model's from `model_rows`, by operating point) and phase figure."""
     rows = vib.case_rows(case, bases, section="sweep")
     if case.topic != topic:
         return Section(tuple(rows))
     model = case.model[AS_RECORDED.label]
     measured = case.measured.stability
     rows += stab.stability_rows(b.name, case.hold, topic, measured, model.stability)
-    rows += stab.deterministic_rows(b.name, case.hold, b.model.params)
+    rows += stab.deterministic_rows(b.name, case.hold, b.model.params, model_rows[point_of(case.hold)])
     return Section(tuple(rows), (stab.phase_figure(case.hold, topic, measured, model.stability,
                                                    cut_note([case.measured, model])),))
 
 
-def _model_dynamics(b: BagSummary, options: ModelDynamicsOptions, say: Progress) -> Section:
+def _model_dynamics(b: BagSummary, options: ModelDynamicsOptions, say: Progress, use_cache: bool = True,
+                    pool: WorkerPool | None = None) -> Section:
+    """The model's own Fig. 12/13 section for the bag's profile (and the paper profile), cached."""
     from tbm_rig_ros.model.paper_profile import paper_parameters_structure
-    from tbm_rig_ros.paper.model_dynamics import model_dynamics
     say(f"model dynamics at the paper's cases ({len(options.seeds)} chipping seeds of {options.duration_s:g} s per "
         "interference, bearing exponents)")
     base = b.model.vibration_params
     profile = b.run.custom_data.get("model_profile", "physical")
     rigs = {profile: base} if profile == "paper" else {profile: base, "paper": paper_parameters_structure(base)}
-    rows, figures, findings = model_dynamics(rigs, options.seeds, options.duration_s, options.workers)
-    return Section(tuple(rows), tuple(figures), tuple(findings))
+    workers = pool if pool is not None and pool.workers == options.workers else options.workers
+    rows, figures, findings, status = model_dynamics_part(rigs, options.seeds, options.duration_s, workers, use_cache)
+    return Section(rows, figures, findings, cache=(status,))

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import tbm_rig_ros.analysis.hold_signals as hs
 from tbm_rig_ros.analysis.table import fmt, write_csv
-from tbm_rig_ros.paper.plots import draw
+from tbm_rig_ros.analysis.workers import WorkerPool, parallel_map
+from tbm_rig_ros.paper.plots import Figure, draw
 from tbm_rig_ros.paper.published import (PAPER_FIG17_3X_EXPERIMENT_MPS2, PAPER_FIG17_3X_WITH_MPS2,
                                          PAPER_FIG17_3X_WITHOUT_MPS2, PAPER_MAX_ERROR_PCT)
 from tbm_rig_ros.paper.rows import COLUMNS, row_values, write_rows_csv
@@ -32,7 +33,8 @@ SECTIONS = (("temperature", "Temperature test (Figs 9, 10, 15, 16)"), ("vibratio
             ("data", "Data gaps"))
 
 
-def write_report(report, out_dir: Path) -> list[Path]:
+def write_report(report, out_dir: Path, workers: int | WorkerPool = 1) -> list[Path]:
+    """The files; the figures drawn in `workers` processes (or an open pool)."""
     tables, figures = out_dir / "tables", out_dir / "figures"
     tables.mkdir(parents=True, exist_ok=True)
     figures.mkdir(parents=True, exist_ok=True)
@@ -42,10 +44,15 @@ def write_report(report, out_dir: Path) -> list[Path]:
              _topics_csv(report, tables / "topics.csv"), _claims_csv(verdicts, bands, tables / "claims.csv")]
     if report.sensitivity is not None:
         paths.append(_bands_csv(report.sensitivity, tables / "sensitivity.csv"))
-    pngs = [draw(f, figures) for f in report.figures]
+    pngs = parallel_map(_draw, [(f, figures) for f in report.figures], workers)
     page = out_dir / "report.html"
     page.write_text(_html(report, pngs, verdicts, bands), encoding="utf-8")
     return paths + pngs + [page]
+
+
+def _draw(job: tuple[Figure, Path]) -> Path:
+    """Worker: one figure's PNG."""
+    return draw(*job)
 
 
 def _band_cells(bands: dict[str, BandVerdict], key: str) -> tuple[str, str]:
@@ -175,6 +182,22 @@ def _assumptions(report) -> str:
             + "</section>")
 
 
+def cache_lines(report) -> list[str]:
+    """How each model-only part came into the report: "cached result from DIR (key …)" or "computed now"."""
+    return [status.text() for status in getattr(report, "cache", ())]
+
+
+def _cache(report) -> str:
+    lines = cache_lines(report)
+    if not lines:
+        return ""
+    items = "".join(f"<li>{html.escape(line)}</li>" for line in lines)
+    return (f"<details id='cache'><summary>Model-only results: {sum(s.cached for s in report.cache)} of {len(lines)} "
+            f"read from the cache</summary><p class=note>They depend only on the model's parameters, the code and "
+            f"the package version, and are computed once per set (tbm-rig analyse --no-cache computes them again "
+            f"and leaves the cache alone).</p><ul class=note>{items}</ul></details>")
+
+
 def _rules() -> str:
     doc = (verdicts_module.__doc__ or "").split("Rules (", 1)[-1]
     items = "".join(f"<li><b>{html.escape(c.key)}</b>: {html.escape(c.rule)}</li>" for c in CLAIMS)
@@ -191,7 +214,7 @@ def _section(key: str, title: str, rows, imgs: str) -> str:
 def _html(report, pngs: list[Path], verdicts: list[ClaimVerdict], bands: dict[str, BandVerdict]) -> str:
     parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>TBM rig vs paper</title>"
              f"<style>{CSS}</style></head><body><h1>TBM cutter-bearing rig: measurement, model and the paper side by "
-             "side</h1>", _claims(verdicts, bands), _rules(), _assumptions(report),
+             "side</h1>", _claims(verdicts, bands), _rules(), _assumptions(report), _cache(report),
              f"<details><summary>Overview: {len(report.bags)} bag(s), "
              f"{sum(len(b.holds) for b in report.bags)} holds</summary>{_overview(report)}</details>",
              f"<details><summary>How to read the detail tables</summary>{_method(report)}</details>"]

@@ -18,6 +18,7 @@ design and code (``paper.result_cache``), so the report shows it without recompu
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -96,6 +97,8 @@ class SensitivityResult:
     inputs_sampled: dict[str, list[list[float]]]  # per set: the sample matrix (rows = samples)
     seconds: float
     cached: bool = field(default=False, compare=False)
+    cache: result_cache.CacheStatus | None = field(default=None, compare=False)
+    """How it came: read from the cache or computed now (`result_cache.cached`)."""
 
     def band(self, name: str) -> QuantityBand:
         for q in self.quantities:
@@ -229,10 +232,14 @@ def sensitivity(profile: str = "physical", design: Design = Design(), use_cache:
     params = profile_parameters(profile)
     inputs = design_inputs(params)
     key = cache_key(profile, params, design, inputs)
-    if use_cache:
-        hit = result_cache.load(key)
-        if hit is not None:
-            return _from_json(hit, cached=True)
+    result, status = result_cache.cached("sensitivity over the assumed ranges", key,
+                                         lambda: _computed(profile, params, inputs, design, key, say),
+                                         to_json, lambda data: _from_json(data, cached=False), use_cache)
+    return dataclasses.replace(result, cached=status.cached, cache=status)
+
+
+def _computed(profile: str, params: RigParameters, inputs: dict[str, list[AssumedInput]], design: Design,
+              key: dict[str, Any], say) -> SensitivityResult:
     start = time.perf_counter()
     with WorkerPool(design.workers) as pool:
         say(f"Sobol': {len(inputs['cheap'])} inputs, {design.sobol_n * (len(inputs['cheap']) + 2)} samples")
@@ -244,14 +251,13 @@ def sensitivity(profile: str = "physical", design: Design = Design(), use_cache:
         tuple(cheap + vib), {"cheap": {k: v.tolist() for k, v in y_c.items()},
                              "vibration": {k: v.tolist() for k, v in y_v.items()}},
         {"cheap": x_c.tolist(), "vibration": x_v.tolist()}, time.perf_counter() - start)
-    if use_cache:
-        result_cache.store(key, to_json(result))
     return result
 
 
 def to_json(result: SensitivityResult) -> dict[str, Any]:
-    data = asdict(result)
+    data = asdict(dataclasses.replace(result, cache=None))
     data.pop("cached")
+    data.pop("cache")
     return data
 
 

@@ -146,13 +146,20 @@ def _test_note(stability: Stability) -> str:
             f"{test.samples} samples: {'rejects' if test.rejects else 'does not reject'} linear Gaussian noise (95 %)")
 
 
-def deterministic_rows(bag: str, hold: Hold, rig) -> list[PaperRow]:
-    """The model under deterministic forcing (no chipping, fast solver) at the hold's operating
-    point: the classification the paper's Fig. 12 makes of its own simulation."""
+def stability_row(rig, load_n: float, speed_rpm: float, interference_um: float):
+    """The model's `StabilityRow` under deterministic forcing (no chipping, fast solver, no
+    once-per-revolution section) at one operating point."""
     from tbm_rig_ros.paper.dynamics_figures import deterministic_stability
     from tbm_rig_ros.model.dynamics import Solver
-    row, _, _ = deterministic_stability(rig, hold.radial_load_n, hold.speed_rpm, hold.interference_um, Solver.FAST,
-                                        per_revolution=False)
+    return deterministic_stability(rig, load_n, speed_rpm, interference_um, Solver.FAST, per_revolution=False)[0]
+
+
+def deterministic_rows(bag: str, hold: Hold, rig, row=None) -> list[PaperRow]:
+    """The model under deterministic forcing (no chipping, fast solver) at the hold's operating
+    point: the classification the paper's Fig. 12 makes of its own simulation. ``row``: that
+    `StabilityRow` if already computed (`paper.model_sections`), else computed here from ``rig``."""
+    if row is None:
+        row = stability_row(rig, hold.radial_load_n, hold.speed_rpm, hold.interference_um)
     claim = PAPER_FIG12_CLAIM.get(round(hold.speed_rpm))
     common = dict(section="stability", bag=bag, operating_point=hold.label, measured=None,
                   model_variant="model, deterministic forcing (no rock chipping), fast solver")

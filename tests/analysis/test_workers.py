@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from tbm_rig_ros.analysis.errors import AnalysisError
-from tbm_rig_ros.analysis.workers import WorkerPool, context, parallel_map
+from tbm_rig_ros.analysis.workers import WorkerPool, context, parallel_map, pool_for
 from waiting import wait_until
 
 STATE = {"value": "as imported"}
@@ -90,6 +90,26 @@ def test_parallel_map_in_an_open_pool_or_here(pool):
     assert parallel_map(_pid, [0, 1], 1) == [os.getpid()] * 2
     assert parallel_map(_pid, [0], 2) == [os.getpid()]     # one job: no process started for it
     assert parallel_map(_square_late_first, [], 2) == []
+
+
+def test_a_pool_runs_from_its_first_batch_of_two_until_closed():
+    pool = WorkerPool(2)
+    pool.map(_pid, [0])                      # one job: here, no process
+    assert not pool.running
+    pool.map(_pid, [0, 1])
+    assert pool.running
+    pool.close()
+    assert not pool.running
+
+
+def test_pool_for_lends_a_shared_pool_of_the_size_asked_and_makes_others(pool):
+    with pool_for(2, pool) as lent:
+        assert lent is pool
+    assert os.getpid() not in pool.map(_pid, [0, 1]) and pool.running   # left open: still its processes
+    with pool_for(1, pool) as own:
+        assert own is not pool and own.workers == 1
+    with pool_for(2) as new:
+        assert new is not pool and new.workers == 2
 
 
 @pytest.mark.parametrize("workers", [0, -1, 1.5, True])
