@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 from tbm_rig_ros.cli._common import exit_code, profile_choices
-from tbm_rig_ros.cli.analyse import paper_report, single_bag
+from tbm_rig_ros.cli.analyse import add_no_cache, paper_report, single_bag
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -35,6 +35,7 @@ def register(sub) -> argparse.ArgumentParser:
     exp.add_argument("--separate-processes", action="store_true",
                      help="every node in a process of its own (default: the rig's nodes share one "
                           "process and executor; the recorder has its own; the same bags)")
+    add_no_cache(exp)
     exp.set_defaults(func=run)
     return exp
 
@@ -89,7 +90,7 @@ def _paper(args) -> int:
     results = run_paper(out, tuple(r.strip() for r in args.runs.split(",") if r.strip()), args.scale,
                         Profile(args.profile), timeout_s=args.timeout_s, lead_ticks=_lead_ticks(args),
                         grouped=not args.separate_processes)
-    code = paper_report([r.bag_path for r in results], out)
+    code = paper_report([r.bag_path for r in results], out, use_cache=not args.no_cache)
     print(f"[paper] done in {time.monotonic() - started:.1f} s wall; report: {out / 'report.html'}")
     return code
 
