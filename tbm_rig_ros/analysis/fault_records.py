@@ -6,7 +6,8 @@ The node that injects a fault (`nodes.fault_injection`) publishes its start and 
 `analysis.faults`: each fault's origin is its recorded start less its scheduled ``at_s``. The
 bounds follow what the bag's custom data says of the run (`LEAD_TICKS_KEY`, `STEP_KEY`:
 `tbm-rig experiment` writes them when its programme schedules faults); the PLC's probe timeout
-and the probe's period are the nodes' defaults.
+and the probe's period are the nodes' defaults, unless the bag records the PLC's probe watch
+(`PROBE_TIMEOUT_KEY`, `PROBE_REQUIRED_KEY`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,9 @@ from tbm_rig_ros import contract
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.faults import bounds, fault_reactions, fault_section
 from tbm_rig_ros.plc.errors import PlcInputError
-from tbm_rig_ros.plc.faults import LEAD_TICKS_KEY, STEP_KEY, Fault, parse_fault_record
+from tbm_rig_ros.plc.faults import (LEAD_TICKS_KEY, PROBE_REQUIRED_KEY, PROBE_TIMEOUT_KEY, STEP_KEY, Fault,
+                                    parse_fault_record)
+from tbm_rig_ros.plc.probe import ProbeWatch
 from tbm_rig_ros.plc.lead import Lead
 
 FAULTS_TYPE = contract.TOPICS[contract.FAULTS].type_name
@@ -71,9 +74,12 @@ def run_bounds(custom_data: Mapping[str, str]):
     try:
         lead = Lead(int(custom_data.get(LEAD_TICKS_KEY, "0")))
         step_s = float(custom_data.get(STEP_KEY, str(contract.SIM_STEP_S)))
+        probe = ProbeWatch(required=custom_data.get(PROBE_REQUIRED_KEY, "true") == "true",
+                           timeout_s=float(custom_data.get(PROBE_TIMEOUT_KEY, str(ProbeWatch().timeout_s))))
     except (ValueError, PlcInputError) as exc:
-        raise AnalysisError(f"custom data {LEAD_TICKS_KEY}/{STEP_KEY}: {exc}") from None
-    return bounds(lead, step_s)
+        keys = "/".join((LEAD_TICKS_KEY, STEP_KEY, PROBE_TIMEOUT_KEY, PROBE_REQUIRED_KEY))
+        raise AnalysisError(f"custom data {keys}: {exc}") from None
+    return bounds(lead, step_s, probe)
 
 
 def reaction_lines(recorded: Iterable[RecordedFault], plc_stamps_ns: np.ndarray, plc_modes: np.ndarray,

@@ -28,7 +28,9 @@ from tbm_rig_ros.launch.split import start_gate
 from tbm_rig_ros.model.fingerprint import recorded_model, simulator_parameters
 from tbm_rig_ros.model.profiles import Profile
 from tbm_rig_ros.plc import Program, load_program
-from tbm_rig_ros.plc.faults import LEAD_TICKS_KEY, STEP_KEY, Fault, faults_text
+from tbm_rig_ros.plc.probe import ProbeWatch
+from tbm_rig_ros.plc.faults import (LEAD_TICKS_KEY, PROBE_REQUIRED_KEY, PROBE_TIMEOUT_KEY, STEP_KEY, Fault,
+                                    faults_text)
 
 DEFAULT_GRAPH = resources.files("tbm_rig_ros") / "graphs" / "rig.yaml"
 DEFAULT_PROGRAM = resources.files("tbm_rig_ros") / "programs" / "default.yaml"
@@ -73,14 +75,23 @@ def prepare_graph(graph: GraphSpec, bag_path: Path, program: Program, profile: P
     vibration = _simulator_setting(graph.node("bearing_sim"), "vibration_model")
     custom = [f"program={program.name}", f"model_profile={profile.value}", f"vibration_model={vibration}"]
     if program.faults:   # what the fault section's bounds follow (`analysis.fault_records`)
-        step_s = _simulator_setting(graph.node("bearing_sim"), "step_sec")
-        custom += [f"{LEAD_TICKS_KEY}={lead_ticks}", f"{STEP_KEY}={step_s}"]
+        custom += _fault_bounds_record(graph, lead_ticks)
     graph = graph.with_parameters("recorder", {"output": str(bag_path), "custom_data": custom})
     graph = with_faults(graph, program.faults)
     graph = with_plc_lead(graph, lead_ticks)
     graph = graph.with_parameters("bearing_sim", {"autostart": False, "real_time_factor": 0.0,
                                                   "profile": profile.value, **start_gate(graph)})
     return with_model_record(graph)
+
+
+def _fault_bounds_record(graph: GraphSpec, lead_ticks: int) -> list[str]:
+    """The custom data a run with rehearsed faults carries: the PLC's lead, the simulator's step,
+    and the PLC's watch on the probe (the graph's value, else the PLC's default, `plc.probe`)."""
+    plc = next(n for n in graph.nodes if n.module == contract.PLC).parameters
+    timeout_s = float(plc.get("probe_timeout_sec", ProbeWatch().timeout_s))
+    required = bool(plc.get("probe_required", ProbeWatch().required))
+    return [f"{LEAD_TICKS_KEY}={lead_ticks}", f"{STEP_KEY}={_simulator_setting(graph.node('bearing_sim'), 'step_sec')}",
+            f"{PROBE_TIMEOUT_KEY}={timeout_s}", f"{PROBE_REQUIRED_KEY}={str(required).lower()}"]
 
 
 def with_faults(graph: GraphSpec, faults: tuple[Fault, ...]) -> GraphSpec:

@@ -171,8 +171,11 @@ def fault_as_dict(fault: Fault) -> dict[str, Any]:
 
 LEAD_TICKS_KEY = "plc_lead_ticks"
 STEP_KEY = "sim_step_sec"
+PROBE_TIMEOUT_KEY = "plc_probe_timeout_sec"
+PROBE_REQUIRED_KEY = "plc_probe_required"
 """The bag's custom data a run with rehearsed faults carries (`tbm-rig experiment`): the PLC's lead
-and the simulator's step, which its reaction bound follows (`plc.lead`)."""
+and the simulator's step, which its reaction bound follows (`plc.lead`), and how the PLC watched
+the probe (`plc.probe.ProbeWatch`), which a silent probe's bound follows."""
 
 FAULT_FIELD = "fault"
 EVENT_FIELD = "event"

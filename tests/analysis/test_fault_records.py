@@ -8,7 +8,7 @@ import pytest
 from tbm_rig_ros.analysis.errors import AnalysisError
 from tbm_rig_ros.analysis.fault_records import RecordedFault, fault_events, paired, reaction_lines, run_bounds
 from tbm_rig_ros.plc import Fault, FaultKind
-from tbm_rig_ros.plc.faults import LEAD_TICKS_KEY, STEP_KEY, fault_record
+from tbm_rig_ros.plc.faults import LEAD_TICKS_KEY, PROBE_REQUIRED_KEY, PROBE_TIMEOUT_KEY, STEP_KEY, fault_record
 from tbm_rig_ros.plc.logic import Mode
 
 S = 10**9
@@ -35,6 +35,14 @@ def test_the_bounds_follow_the_bags_custom_data():
     assert run_bounds({LEAD_TICKS_KEY: "32", STEP_KEY: "0.05"}).reaction_ns == 33 * round(0.05 * S)
     with pytest.raises(AnalysisError, match="plc_lead_ticks"):
         run_bounds({LEAD_TICKS_KEY: "many"})
+
+
+def test_a_silent_probes_bound_follows_the_probe_watch_the_bag_records():
+    assert run_bounds({}).probe_timeout_ns == 3 * S and run_bounds({}).probe_required   # the PLC's defaults
+    recorded = run_bounds({PROBE_TIMEOUT_KEY: "7.5", PROBE_REQUIRED_KEY: "false"})
+    assert recorded.probe_timeout_ns == 7_500_000_000 and not recorded.probe_required
+    with pytest.raises(AnalysisError, match=r"probe_timeout_s=0\.01 s refused"):
+        run_bounds({PROBE_TIMEOUT_KEY: "0.01"})
 
 
 def test_the_section_names_each_fault_its_reaction_and_its_recorded_times():

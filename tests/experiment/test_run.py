@@ -180,7 +180,8 @@ def test_a_programmes_faults_reach_their_nodes_and_the_recorder_records_their_ev
     assert "faults" not in graph.node("plc").parameters
     recorder = graph.node("recorder").parameters
     assert recorder["topics"][-1] == contract.FAULTS
-    assert {"plc_lead_ticks=32", "sim_step_sec=0.05"} <= set(recorder["custom_data"])
+    assert {"plc_lead_ticks=32", "sim_step_sec=0.05", "plc_probe_timeout_sec=3.0",
+            "plc_probe_required=true"} <= set(recorder["custom_data"])
 
 
 def test_a_programme_without_faults_leaves_the_graph_as_it_was(tmp_path):
