@@ -11,6 +11,7 @@ processes.
 | ``command``    | ``NodeSpec`` (or a group's nodes) → argv with ``--ros-args``       |
 | ``process``    | one child in its own process group: output reader, reaper         |
 | ``output``     | ``[name] line`` prefixing onto one sink, per-node tail            |
+| ``units``      | a node or a group of nodes as one process; a group's output lines  |
 | ``launcher``   | ``Launcher``: start, supervise (required/respawn), escalate stop   |
 | ``run``        | ``run_graph``: foreground run with SIGINT/SIGTERM handling        |
 | ``hil``        | wall-clock graph with real devices in place of left-out nodes     |

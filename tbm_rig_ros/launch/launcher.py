@@ -25,9 +25,7 @@ group.
 """
 from __future__ import annotations
 
-import json
 import os
-import re
 import signal
 import sys
 import threading
@@ -39,14 +37,12 @@ from functools import partial
 from types import TracebackType
 from typing import TextIO
 
-from tbm_rig_ros import contract
-
-from .command import group_command, node_command
 from .errors import LaunchError, NodeStartError
 from .gates import with_start_gates
 from .graph import GraphSpec, NodeSpec
 from .output import PrefixedSink, Tail
 from .process import NodeProcess
+from .units import GroupLines, Unit, unit_command, units
 
 OUTPUT_LINES = 200  # lines kept per node for output()
 KILL_WAIT_S = 5.0  # after SIGKILL only a process stuck in the kernel takes longer
@@ -70,55 +66,16 @@ class _Stage:
     grace_s: float
 
 
-@dataclass(frozen=True)
-class _UnitSpec:
-    """What the launcher starts as one process: a node, or a group of nodes."""
-
-    label: str
-    members: tuple[NodeSpec, ...]
-    group: bool = False
-
-    @property
-    def required(self) -> bool:
-        return any(m.required for m in self.members)
-
-    @property
-    def respawn(self) -> bool:
-        return not self.group and self.members[0].respawn
-
-    @property
-    def respawn_delay_s(self) -> float:
-        return self.members[0].respawn_delay_s
-
-    @property
-    def kind(self) -> str:
-        return "group" if self.group else "node"
-
-
-def units(graph: GraphSpec) -> list[_UnitSpec]:
-    """The graph's processes, in the order of their first node: a node alone, or its group."""
-    result: list[_UnitSpec] = []
-    groups = graph.groups
-    for spec in graph.nodes:
-        if spec.group is None:
-            result.append(_UnitSpec(spec.label, (spec,)))
-        elif spec is groups[spec.group][0]:
-            result.append(_UnitSpec(spec.group, groups[spec.group], group=True))
-    return result
-
-
 class _Node:
     """Supervision state of one process (a node or a group) across its incarnations; guarded by
     the launcher's lock."""
 
-    def __init__(self, spec: _UnitSpec, argv: list[str], env: dict[str, str]) -> None:
+    def __init__(self, spec: Unit, argv: list[str], env: dict[str, str]) -> None:
         self.spec = spec
         self.argv = argv
         self.env = env
-        self.tails = {label: Tail(OUTPUT_LINES) for label in (spec.label, *(m.label for m in spec.members))}
-        self.loggers = sorted(((m.label.replace("/", "."), m.label) for m in spec.members),
-                              key=lambda pair: -len(pair[0]))  # the longest logger prefix first
-        self.member_codes: dict[str, int] = {}
+        self.lines = GroupLines(spec)
+        self.tails = {label: Tail(OUTPUT_LINES) for label in self.lines.labels}
         self.process: NodeProcess | None = None
         self.processes: list[NodeProcess] = []  # incarnations whose threads may still run
         self.running = False
@@ -126,12 +83,6 @@ class _Node:
         self.stopping = False  # we asked it to stop: its exit is neither failure nor respawned
         self.signal_level = -1  # highest stage signalled to the current incarnation
         self.respawn_timer: threading.Timer | None = None
-
-
-def unit_command(unit: _UnitSpec, graph: GraphSpec) -> list[str]:
-    if unit.group:
-        return group_command(unit.label, unit.members, graph.parameters)
-    return node_command(unit.members[0], graph.parameters)
 
 
 def node_env(
@@ -284,7 +235,7 @@ class Launcher:
         """Exit code of each node's latest incarnation; ``None`` while running or not started.
         A node of a group: its own code as the group reported it, else the group's."""
         with self._cond:
-            return {label: (None if unit.running else unit.member_codes.get(label, unit.returncode))
+            return {label: (None if unit.running else unit.lines.member_codes.get(label, unit.returncode))
                     for label, unit in self._unit_of.items()}
 
     @property
@@ -340,12 +291,12 @@ class Launcher:
         process.start()
         node.processes = [p for p in node.processes if not p.join(0)] + [process]
         node.process, node.running, node.returncode, node.signal_level = process, True, None, -1
-        node.member_codes = {}
+        node.lines.member_codes = {}
         members = f": nodes {', '.join(repr(m.label) for m in node.spec.members)}" if node.spec.group else ""
         self._say(f"{node.spec.kind} {name!r} started (pid {process.pid}){members}")
 
     def _on_line(self, node: _Node, line: str) -> None:
-        routed = _route(node, line) if node.spec.group else (node.spec.label, line)
+        routed = node.lines.route(line)
         if routed is not None:
             label, text = routed
             node.tails[label].append(text)
@@ -360,7 +311,7 @@ class Launcher:
             if self._phase is not Phase.RUNNING or node.stopping:
                 self._say(exited)
             elif spec.required and returncode != 0:
-                self._failure = f"required {spec.kind} {name!r} died (exit code {returncode}{_failed_members(node)})"
+                self._failure = f"required {spec.kind} {name!r} died (exit code {returncode}{node.lines.failed()})"
                 self._say(f"{self._failure}; shutting down")
                 self._begin_shutdown()
             elif spec.respawn:
@@ -468,39 +419,6 @@ class Launcher:
         deadline = time.monotonic() + JOIN_TIMEOUT_S
         for process in processes:
             process.join(max(0.0, deadline - time.monotonic()))
-
-
-def _route(node: _Node, line: str) -> tuple[str, str] | None:
-    """The label a group's output line belongs to, and the line: the member whose logger printed
-    it (rcutils' ``[SEVERITY] [time] [logger.name]: message``) or who marked it
-    (`contract.GROUP_MEMBER_LINE`, the mark taken off), else the group; None for the group's exit
-    codes (`contract.GROUP_EXIT_MARKER`), which it records instead."""
-    if line.startswith(contract.GROUP_EXIT_MARKER):
-        try:
-            codes = json.loads(line[len(contract.GROUP_EXIT_MARKER):])
-            node.member_codes = {str(k): int(v) for k, v in codes.items()}
-            return None
-        except (ValueError, AttributeError, TypeError):
-            return node.spec.label, line
-    marked = _MEMBER_LINE.match(line)
-    if marked and marked.group(1) in node.tails:
-        return marked.group(1), line[marked.end():]
-    match = _LOG_LINE.match(line)
-    if match:
-        logger = match.group(1)
-        for prefix, label in node.loggers:
-            if logger == prefix or logger.startswith(prefix + "."):
-                return label, line
-    return node.spec.label, line
-
-
-_MEMBER_LINE = re.compile(re.escape(contract.GROUP_MEMBER_LINE).replace(r"\{label\}", "([^\\]]+)"))
-_LOG_LINE = re.compile(r"\[[A-Z]+\] \[[0-9.]+\] \[([^\]]+)\]")
-
-
-def _failed_members(node: _Node) -> str:
-    failed = [f"{label!r} {code}" for label, code in node.member_codes.items() if code]
-    return f"; failed: {', '.join(failed)}" if failed else ""
 
 
 def _stage_over(nodes: list[_Node], requested: Callable[[], int], level: int) -> bool:

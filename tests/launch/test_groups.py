@@ -14,7 +14,7 @@ from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
 from tbm_rig_ros.launch import GraphError, GraphSpec, Launcher, NodeSpec, load_graph, many_rigs, parse_graph
 from tbm_rig_ros.launch.command import group_command, node_command
 from tbm_rig_ros.launch.groups import ROOT_GROUP, rig_groups, separate_processes
-from tbm_rig_ros.launch.launcher import units
+from tbm_rig_ros.launch.units import units
 
 WAIT_S = 10.0
 
