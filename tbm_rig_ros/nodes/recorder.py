@@ -111,23 +111,14 @@ def _check_choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
         raise ValueError(f"{name}={value!r} refused: allowed {', '.join(allowed)}")
 
 
-TURN_S = 0.02
-"""Shortest time between two waits of the recorder's executor while it is lightly loaded. rclpy's
-wait-set executor rebuilds its wait set in Python at every wait, at a cost that grows with the
-subscriptions: with 24 topics (4 rigs) 57 % of the recorder's CPU went there, at ~3.5 messages per
-wait. A light turn (fewer than BUSY_TURN messages taken) is followed by a pause up to TURN_S, so
-the next wait collects more (a 1000-deep queue holds 50 s of a 20 Hz topic); after a busy turn
-the recorder waits again at once, as a flat-out publisher needs (`benchmarks/recorder.py`)."""
-BUSY_TURN = 100
-
-
 class DrainingExecutor(SingleThreadedExecutor):
     """A SingleThreadedExecutor that hands a ready subscription with a `drain` attribute to it
-    instead of taking one message itself (the recorder takes with the publisher's GID), and after
-    a light turn pauses before its next wait (TURN_S)."""
+    instead of taking one message itself: the recorder takes with the publisher's GID.
 
-    _next_wait = 0.0
-    _taken = 0
+    A pause before each wait while the recorder was lightly loaded (to let a wait collect more
+    messages of many slow topics) was tried and taken out: `benchmarks/recorder.py` measured the
+    recorder at 0.79 / 0.85 / 0.46 of the draining subscriber (100 / 1 000 / 10 000 samples) with
+    it and 0.83 / 1.04 / 0.72 without, the same day, with more loss under a flat-out publisher."""
 
     def _take_subscription(self, sub):
         drain = getattr(sub, "drain", None)
@@ -135,15 +126,8 @@ class DrainingExecutor(SingleThreadedExecutor):
             return super()._take_subscription(sub)
 
         async def _execute() -> None:
-            self._taken += drain()
+            drain()
         return _execute
-
-    def _wait_for_ready_callbacks(self, *args, **kwargs):
-        delay = self._next_wait - time.monotonic()
-        if delay > 0 and self._taken < BUSY_TURN:
-            time.sleep(delay)
-        self._next_wait, self._taken = time.monotonic() + TURN_S, 0
-        yield from super()._wait_for_ready_callbacks(*args, **kwargs)
 
 
 class RecorderNode(Node):
