@@ -248,8 +248,8 @@ class RecorderNode(Node):
         self.get_logger().info(f"subscribed {topic} [{type_name}] "
                                f"{profile.reliability}/{profile.durability}")
 
-    def _drain(self, topic: str, taker: SerializedTaker, limit: int) -> int:
-        """Take up to `limit` queued messages of `topic`, then write them in one call; how many."""
+    def _drain(self, topic: str, taker: SerializedTaker, limit: int) -> None:
+        """Take up to `limit` queued messages of `topic`, then write them in one call."""
         counts, now_ns = self.counts[topic], self.now_ns
         is_clock = topic == contract.CLOCK and self.sim_time
         batch = []
@@ -259,7 +259,7 @@ class RecorderNode(Node):
             counts.on_received(gid, sequence)
             batch.append((data, now_ns(), source_ns, sequence % _UINT32))
         if not batch:
-            return 0
+            return
         if len(self.answered) < len(self.ledger.reports):
             self._answer(final=False)
         try:
@@ -269,7 +269,6 @@ class RecorderNode(Node):
             self._report_write_failure(topic, exc, len(batch) - exc.written)
         except BagError as exc:
             self._report_write_failure(topic, exc, len(batch))
-        return len(batch)
 
     def _report_write_failure(self, topic: str, exc: BagError, lost: int) -> None:
         """Messages that could not be written stay counted as received and not written."""

@@ -5,7 +5,7 @@ chipping seeds for each profile, both sensors, and Fig. 12's bearing exponent:
 `paper.model_dynamics`) and the speed sweep's deterministic rows (the model's Fig. 12 class and
 exponent at each sweep hold's operating point: `paper.speed_sweep.stability_row`). Both are kept in
 the user's cache (`paper.result_cache`, keyed by the parameters' hash with their seed and sample
-rate, the cases, the code and the package version) and read back the next time; ``use_cache``
+rate, and the cases; the cache adds the code and the package version) and read back the next time; ``use_cache``
 False (`tbm-rig analyse --no-cache`) computes them and neither reads nor writes the cache. Each
 returns its `CacheStatus`, which the report prints.
 """
@@ -46,7 +46,7 @@ def model_dynamics_part(rigs: dict[str, RigParameters], seeds: Sequence[int], du
     findings and how they came (cached or computed now)."""
     from tbm_rig_ros.paper.model_dynamics import model_dynamics
     key = {"kind": MODEL_DYNAMICS_KIND, "rigs": {name: params_key(p) for name, p in rigs.items()},
-           "seeds": [int(s) for s in seeds], "duration_s": float(duration_s), "code": result_cache.code_hash()}
+           "seeds": [int(s) for s in seeds], "duration_s": float(duration_s)}
     (rows, figures, findings), status = result_cache.cached(
         "model dynamics", key, lambda: model_dynamics(rigs, tuple(seeds), duration_s, workers),
         lambda value: section_json(*value), section_from_json, use_cache)
@@ -72,9 +72,8 @@ def stability_rows(rig: RigParameters, holds: Sequence[Hold], workers: int | Wor
                    ) -> tuple[dict[Point, StabilityRow], result_cache.CacheStatus]:
     """The deterministic model's `StabilityRow` at each hold's operating point (one job per point,
     in `workers`), and how they came."""
-    points = sorted({(float(h.radial_load_n), float(h.speed_rpm), float(h.interference_um)) for h in holds})
-    key = {"kind": DETERMINISTIC_KIND, "rig": params_key(rig), "points": [list(p) for p in points],
-           "code": result_cache.code_hash()}
+    points = sorted({point_of(h) for h in holds})
+    key = {"kind": DETERMINISTIC_KIND, "rig": params_key(rig), "points": [list(p) for p in points]}
     rows, status = result_cache.cached(
         "speed sweep, deterministic model", key, lambda: parallel_map(_stability, [(rig, p) for p in points], workers),
         _rows_json, _rows_from_json, use_cache)

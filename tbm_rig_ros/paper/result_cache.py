@@ -1,9 +1,9 @@
 """A cache of model-only results in the user's cache directory, keyed by what they depend on.
 
 A result (JSON data) is stored under the sha256 of its key: what the caller names (the parameters'
-hash, the design or the cases), ``code_hash`` (the model's, the analysis's and the paper package's
-source) and the installed package's version (``model.fingerprint.package_version``, added here to
-every key), so a changed model, code or release never reads an old result. The directory is
+hash, the design or the cases), and, added here to every key, ``code_hash`` (the model's, the
+analysis's and the paper package's source) and the installed package's version
+(``model.fingerprint.package_version``), so a changed model, code or release never reads an old result. The directory is
 ``$TBM_RIG_CACHE_DIR``, else ``$XDG_CACHE_HOME/tbm-rig``, else ``~/.cache/tbm-rig``. A file that
 cannot be read is a miss (and is replaced); a result is written to a temporary file and renamed, so
 a signal at any line leaves the old file or the new.
@@ -30,6 +30,7 @@ __all__ = ["CACHE_ENV", "CacheStatus", "cache_dir", "cached", "code_hash", "dige
 
 CACHE_ENV = "TBM_RIG_CACHE_DIR"
 VERSION_KEY = "package_version"
+CODE_KEY = "code"
 _PACKAGE = Path(__file__).resolve().parents[1]
 CODE_DIRS = ("model", "paper", "analysis")
 T = TypeVar("T")
@@ -55,12 +56,12 @@ def code_hash() -> str:
 
 
 def _full(key: dict[str, Any]) -> dict[str, Any]:
-    """The key as stored: the caller's with the package version."""
-    return {**key, VERSION_KEY: package_version()}
+    """The key as stored: the caller's with the source hash and the package version."""
+    return {**key, CODE_KEY: code_hash(), VERSION_KEY: package_version()}
 
 
 def digest(key: dict[str, Any]) -> str:
-    """The sha256 a result of ``key`` is stored under (the package version included)."""
+    """The sha256 a result of ``key`` is stored under (the source hash and package version included)."""
     return hashlib.sha256(json.dumps(_full(key), sort_keys=True).encode()).hexdigest()
 
 

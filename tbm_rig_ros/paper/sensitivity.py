@@ -217,12 +217,11 @@ def _finite(value: float) -> float:
 
 def cache_key(profile: str, params: RigParameters, design: Design,
               inputs: dict[str, list[AssumedInput]]) -> dict[str, Any]:
-    """What the cached result depends on: the parameters, the ranges (``design_inputs``), the design
-    and the code."""
+    """What the cached result depends on: the parameters, the ranges (``design_inputs``) and the
+    design (`result_cache` adds the code and the package version)."""
     return {"kind": CACHE_KIND, "profile": profile, "model": model_hash(params, "dynamics"),
             "inputs": {k: [[i.path, i.low, i.high] for i in v] for k, v in inputs.items()},
-            "design": {k: v for k, v in asdict(design).items() if k != "workers"},
-            "code": result_cache.code_hash()}
+            "design": {k: v for k, v in asdict(design).items() if k != "workers"}}
 
 
 def sensitivity(profile: str = "physical", design: Design = Design(), use_cache: bool = True,
