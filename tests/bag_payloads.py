@@ -9,9 +9,17 @@ import dataclasses
 import numpy as np
 from rosbags.highlevel import AnyReader
 
-from tbm_rig_ros.plc import Mode
+from tbm_rig_ros.plc import Mode, parse_program
 
 LEFT_OUT = ("/rosout", "/diagnostics", "/parameter_events")  # wall-clock and process facts
+
+
+def short_cut(name: str):
+    """The programme both comparisons run: 1.5 s run-up, 4 s at 5000 N and 20 rpm, 0.5 s unload."""
+    return parse_program({"name": name, "interference_um": 30, "steps": [
+        {"name": "run-up", "thrust_n": 0, "speed_rpm": 20, "duration_s": 1.5},
+        {"name": "cut", "thrust_n": 5000, "speed_rpm": 20, "duration_s": 4},
+        {"name": "unload", "thrust_n": 0, "speed_rpm": 0, "duration_s": 0.5}]})
 
 
 def stamp_ns(message) -> int:
@@ -54,3 +62,18 @@ def completed_ns(bag) -> int:
             if state.programs_completed >= 1 and state.mode == Mode.IDLE:
                 return stamp_ns(state)
     raise AssertionError(f"{bag}: the programme never completed")
+
+
+def assert_same_payloads_to_the_programme_end(bag_a, bag_b) -> None:
+    """Every topic's messages of `short_cut`, the same in both bags before the PLC reported the
+    programme completed (after it, the conductor's wall-clock stop decides the tails)."""
+    a_all, b_all = payloads(bag_a), payloads(bag_b)
+    end_ns = completed_ns(bag_a)
+    assert completed_ns(bag_b) == end_ns > 6_000_000_000            # 1.5 + 4 + 0.5 s, then the ramp down
+    assert set(a_all) == set(b_all)
+    for topic in a_all:
+        a = [p for p in a_all[topic] if p[0] < end_ns]
+        b = [p for p in b_all[topic] if p[0] < end_ns]
+        assert len(a) > 0 and len(a) == len(b), (topic, len(a), len(b))
+        first = next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), None)
+        assert first is None, f"{topic}: message {first} (stamp {a[first][0]} ns) differs"

@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
-from bag_payloads import completed_ns, payloads
+from bag_payloads import assert_same_payloads_to_the_programme_end, short_cut
 from published_counts import assert_everything_published_is_recorded
 from waiting import isolated_ros_env, wait_until
 
@@ -28,14 +28,10 @@ from tbm_rig_ros.bag import read_metadata
 from tbm_rig_ros.experiment.run import DEFAULT_GRAPH, run_experiment
 from tbm_rig_ros.launch import GraphSpec, Launcher, NodeSpec, load_graph
 from tbm_rig_ros.launch.groups import ROOT_GROUP, rig_groups
-from tbm_rig_ros.plc import parse_program
 
 pytestmark = pytest.mark.system
 
-PROGRAM = parse_program({"name": "groups-equivalence", "interference_um": 30, "steps": [
-    {"name": "run-up", "thrust_n": 0, "speed_rpm": 20, "duration_s": 1.5},
-    {"name": "cut", "thrust_n": 5000, "speed_rpm": 20, "duration_s": 4},
-    {"name": "unload", "thrust_n": 0, "speed_rpm": 0, "duration_s": 0.5}]})
+PROGRAM = short_cut("groups-equivalence")
 
 
 @pytest.fixture(scope="module")
@@ -73,16 +69,7 @@ def test_both_layouts_record_every_message_published(bags):
 
 def test_grouped_and_separate_record_the_same_payloads_up_to_the_programme_end(bags):
     (grouped_bag, _), (separate_bag, _) = bags
-    grouped, separate = payloads(grouped_bag), payloads(separate_bag)
-    end_ns = completed_ns(grouped_bag)
-    assert completed_ns(separate_bag) == end_ns > 6_000_000_000
-    assert set(grouped) == set(separate)
-    for topic in grouped:
-        a = [p for p in grouped[topic] if p[0] < end_ns]
-        b = [p for p in separate[topic] if p[0] < end_ns]
-        assert len(a) > 0 and len(a) == len(b), (topic, len(a), len(b))
-        first = next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), None)
-        assert first is None, f"{topic}: message {first} (stamp {a[first][0]} ns) differs"
+    assert_same_payloads_to_the_programme_end(grouped_bag, separate_bag)
 
 
 RAISER = '''

@@ -14,19 +14,15 @@ mode: repeats of the same stamp are compared once.
 from __future__ import annotations
 
 import pytest
-from bag_payloads import completed_ns, payloads
+from bag_payloads import assert_same_payloads_to_the_programme_end, payloads, short_cut
 
 from tbm_rig_ros.analysis import load_run
 from tbm_rig_ros.experiment.run import run_experiment
-from tbm_rig_ros.plc import parse_program
 from waiting import isolated_ros_env
 
 pytestmark = pytest.mark.system
 
-PROGRAM = parse_program({"name": "lead-equivalence", "interference_um": 30, "steps": [
-    {"name": "run-up", "thrust_n": 0, "speed_rpm": 20, "duration_s": 1.5},
-    {"name": "cut", "thrust_n": 5000, "speed_rpm": 20, "duration_s": 4},
-    {"name": "unload", "thrust_n": 0, "speed_rpm": 0, "duration_s": 0.5}]})
+PROGRAM = short_cut("lead-equivalence")
 
 
 @pytest.fixture(scope="module")
@@ -45,16 +41,7 @@ def test_both_bags_are_complete(bags):
 
 
 def test_lead_and_lockstep_record_the_same_payloads_up_to_the_programme_end(bags):
-    lockstep, lead = (payloads(bag) for bag in bags)
-    end_ns = completed_ns(bags[0])
-    assert completed_ns(bags[1]) == end_ns > 6_000_000_000            # 1.5 + 4 + 0.5 s, then the ramp down
-    assert set(lockstep) == set(lead)
-    for topic in lockstep:
-        a = [p for p in lockstep[topic] if p[0] < end_ns]
-        b = [p for p in lead[topic] if p[0] < end_ns]
-        assert len(a) > 0 and len(a) == len(b), (topic, len(a), len(b))
-        first = next((k for k, (x, y) in enumerate(zip(a, b)) if x != y), None)
-        assert first is None, f"{topic}: message {first} (stamp {a[first][0]} ns) differs"
+    assert_same_payloads_to_the_programme_end(*bags)
 
 
 def test_the_leading_plc_ran_ahead_of_the_simulator_and_the_lockstep_one_did_not(bags):
