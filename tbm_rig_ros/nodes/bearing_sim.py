@@ -30,7 +30,7 @@ from tbm_rig_ros.model.profile_file import check_profile_file, load_profile_file
 from tbm_rig_ros.model.structure import load_structure_file
 from tbm_rig_ros import contract
 from tbm_rig_ros.hil.faults import Block
-from tbm_rig_ros.nodes.fault_injection import PARAMETER as FAULTS, FaultInjector, faults_spec
+from tbm_rig_ros.nodes.fault_injection import FaultInjector
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import CLOCK_QOS, DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
@@ -103,7 +103,7 @@ CLOCK_REPEAT_SEC = CLOCK_REPEAT_S  # wall time after which an unanswered /clock 
 class BearingSimNode(Node):
     def __init__(self, cli_args: list[str] | None = None) -> None:
         super().__init__("bearing_sim", cli_args=cli_args)
-        p = self.params = Parameters(self, SPECS + [faults_spec(self.get_name())], on_change=self._on_change)
+        p = self.params = Parameters(self, SPECS)
         self.publications = Publications(self)
         self.step_ns = round(p["step_sec"] * 1e9)
         base = RigParameters(sample_rate_hz=p["sample_rate_hz"], seed=p["seed"])
@@ -111,7 +111,7 @@ class BearingSimNode(Node):
                               initial_temperature_c=p["initial_temperature_c"],
                               dynamics=p["vibration_model"] == "dynamics", vibration=p["vibration"])
         self.offset_ns = 0 if p["publish_clock"] else time.time_ns()
-        self.faults = FaultInjector(self, p[FAULTS], VIBRATION_CHANNELS, origin_ns=self.offset_ns)  # its rig time 0
+        self.faults = FaultInjector(self, VIBRATION_CHANNELS, origin_ns=self.offset_ns)  # its rig time 0
         self.plc: PlcState | None = None              # the PLC state the next step uses
         self.plc_ahead: collections.deque[PlcState] = collections.deque()  # lockstep: stamped later
         self.running = False
@@ -151,9 +151,6 @@ class BearingSimNode(Node):
         self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, p['vibration_model'])}")
         return params
 
-    def _on_change(self, name: str, value) -> None:
-        if name == FAULTS:
-            self.faults.set_faults(value)
 
     @property
     def now_ns(self) -> int:

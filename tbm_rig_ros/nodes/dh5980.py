@@ -16,7 +16,7 @@ from tbm_rig_msgs.msg import AccelBlock, VibrationBlock
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.hil.faults import Block
-from tbm_rig_ros.nodes.fault_injection import PARAMETER as FAULTS, FaultInjector, faults_spec
+from tbm_rig_ros.nodes.fault_injection import FaultInjector
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
@@ -53,9 +53,9 @@ SPECS = [
 class Dh5980Node(Node):
     def __init__(self, cli_args: list[str] | None = None) -> None:
         super().__init__("dh5980", cli_args=cli_args)
-        self.params = p = Parameters(self, SPECS + [faults_spec(self.get_name())], on_change=self._on_change)
+        self.params = p = Parameters(self, SPECS)
         self.publications = Publications(self)
-        self.faults = FaultInjector(self, p[FAULTS], ("samples",))
+        self.faults = FaultInjector(self, ("samples",))
         self.field = CHANNELS[p["channel"]]
         self.sensor: Dh5980 | None = None
         topic = p["output_topic"] or contract.in_node_namespace(contract.accel_topic(self.get_name()))
@@ -64,9 +64,6 @@ class Dh5980Node(Node):
                                  DATA_QOS)
         self.lost = 0
 
-    def _on_change(self, name: str, value) -> None:
-        if name == FAULTS:
-            self.faults.set_faults(value)
 
     def _sensor_for(self, source_rate_hz: float) -> Dh5980:
         if self.sensor is None or self.sensor.config.source_rate_hz != source_rate_hz:

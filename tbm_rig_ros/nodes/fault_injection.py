@@ -20,7 +20,7 @@ from rclpy.node import Node
 
 from tbm_rig_ros import contract
 from tbm_rig_ros.hil.faults import Block, FaultEvent, FaultState, apply_to_block, apply_to_reading, events, fault_state
-from tbm_rig_ros.nodes.params import ParamSpec
+from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import FAULT_QOS
 from tbm_rig_ros.nodes.runtime import ns_to_stamp
 from tbm_rig_ros.plc.faults import Fault, fault_record, parse_faults
@@ -36,15 +36,18 @@ def faults_spec(target: str) -> ParamSpec:
 
 
 class FaultInjector:
-    """The faults of one node, its outputs' fault states, and the start/end events it publishes."""
+    """The faults of one node (its ``faults`` parameter, declared here), its outputs' fault states,
+    and the start/end events it publishes."""
 
-    def __init__(self, node: Node, text: str, outputs: tuple[str, ...], origin_ns: int = 0) -> None:
+    def __init__(self, node: Node, outputs: tuple[str, ...], origin_ns: int = 0) -> None:
         """`origin_ns`: the rig time the faults given at start count from (0; the simulator on the
         wall clock: its start)."""
         self._node, self._outputs = node, outputs
         self._pub = None
         self.latest_ns = origin_ns
-        self._schedule(parse_faults(text, node.get_name()), origin_ns)
+        self.params = Parameters(node, [faults_spec(node.get_name())],
+                                 on_change=lambda _name, text: self.set_faults(text))
+        self._schedule(parse_faults(self.params[PARAMETER], node.get_name()), origin_ns)
 
     def set_faults(self, text: str) -> None:
         """New faults set at run time: from the node's latest rig time on."""

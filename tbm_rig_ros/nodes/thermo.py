@@ -13,7 +13,7 @@ from sensor_msgs.msg import Temperature
 from tbm_rig_msgs.msg import BearingState
 
 from tbm_rig_ros import contract
-from tbm_rig_ros.nodes.fault_injection import PARAMETER as FAULTS, FaultInjector, faults_spec
+from tbm_rig_ros.nodes.fault_injection import FaultInjector
 from tbm_rig_ros.nodes.params import Parameters, ParamSpec
 from tbm_rig_ros.nodes.qos import DATA_QOS
 from tbm_rig_ros.nodes.publications import Publications
@@ -33,9 +33,9 @@ SPECS = [
 class ThermoNode(Node):
     def __init__(self, cli_args: list[str] | None = None) -> None:
         super().__init__("thermo_body", cli_args=cli_args)
-        p = self.params = Parameters(self, SPECS + [faults_spec(self.get_name())], on_change=self._on_change)
+        p = self.params = Parameters(self, SPECS)
         self.publications = Publications(self)
-        self.faults = FaultInjector(self, p[FAULTS], ("reading",))
+        self.faults = FaultInjector(self, ("reading",))
         self.probe = ThermoProbe(ThermoConfig(
             sample_period_s=p["sample_period_sec"], time_constant_s=p["time_constant_sec"],
             noise_rms_c=p["noise_rms_c"], resolution_c=p["resolution_c"], seed=p["seed"]))
@@ -45,9 +45,6 @@ class ThermoNode(Node):
         self.create_subscription(BearingState, contract.in_node_namespace(contract.BEARING_STATE), self._on_state,
                                  DATA_QOS)
 
-    def _on_change(self, name: str, value) -> None:
-        if name == FAULTS:
-            self.faults.set_faults(value)
 
     def _on_state(self, msg: BearingState) -> None:
         for stamp_ns, reading_c in self.probe.update(stamp_to_ns(msg.header.stamp),
