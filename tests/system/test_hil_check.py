@@ -76,7 +76,7 @@ AT_PACE_LAG_NS = 200_000_000
 BLOCK_NS = round(contract.SIM_STEP_S * 1e9)    # a block is sent once its last sample is taken
 
 
-def wait_until_at_pace(domain_id: int, timeout_s: float = 120.0) -> None:
+def wait_until_at_pace(domain_id: int, timeout_s: float = 240.0) -> None:  # a loaded CI run once needed > 120 s
     """Until the simulator has caught up with the wall clock after its slow first steps: the
     last AT_PACE_BLOCKS of dh5980_x's blocks each arrived within AT_PACE_LAG_NS of its last sample."""
     import time
