@@ -1,4 +1,4 @@
-"""`tbm-rig hil check NODE [--duration S] [--json] [--graph FILE]`: judge the device publishing in
+"""`tbm-rig hil check NODE [--duration S] [--wait S] [--json] [--graph FILE]`: judge the device publishing in
 place of the graph's sensor node NODE against the topic contract, rule by rule.
 
     tbm-rig hil check dh5980_x                 # 10 s of the device's blocks, one line per rule
@@ -6,7 +6,8 @@ place of the graph's sensor node NODE against the topic contract, rule by rule.
 
 NODE is a sensor node of the graph (the packaged rig unless --graph: dh5980_x, dh5980_y,
 thermo_body). The watcher subscribes to its topic with the contract's QoS in the ROS domain of the
-environment, for --duration seconds of wall time, reads what the graph says of the publishers (QoS,
+environment, for --duration seconds of wall time from the first message (awaited up to --wait
+seconds: discovery, and the device's first message), reads what the graph says of the publishers (QoS,
 type) and the PLC's operating point if one publishes; then prints one PASS / WARN / FAIL line per
 rule (`tbm_rig_ros.hil.rules`), or JSON. Exit code 0 when no rule fails, 1 when one does, 2 for a
 NODE that is not a sensor of the graph.
@@ -21,14 +22,18 @@ from pathlib import Path
 __all__ = ["register", "run"]
 
 DEFAULT_DURATION_S = 10.0
+DEFAULT_WAIT_S = 10.0
+"""Chosen: the longest wait for the first message (discovery on a busy 2-core host took up to 3 s)."""
 MAX_DURATION_S = 3600.0
 
 
-def _duration(value: str) -> float:
-    seconds = float(value)
-    if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_DURATION_S):
-        raise argparse.ArgumentTypeError(f"--duration {value} refused: allowed > 0 and ≤ {MAX_DURATION_S:g} s")
-    return seconds
+def _seconds(option: str):
+    def parse(value: str) -> float:
+        seconds = float(value)
+        if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_DURATION_S):
+            raise argparse.ArgumentTypeError(f"{option} {value} refused: allowed > 0 and ≤ {MAX_DURATION_S:g} s")
+        return seconds
+    return parse
 
 
 def register(sub) -> argparse.ArgumentParser:
@@ -38,8 +43,10 @@ def register(sub) -> argparse.ArgumentParser:
     check = verbs.add_parser("check", help="judge the device in a sensor node's place, rule by rule",
                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     check.add_argument("node", metavar="NODE", help="the sensor node the device replaces (e.g. dh5980_x)")
-    check.add_argument("--duration", type=_duration, default=DEFAULT_DURATION_S, metavar="S",
-                       help=f"seconds of wall time to watch (default {DEFAULT_DURATION_S:g})")
+    check.add_argument("--duration", type=_seconds("--duration"), default=DEFAULT_DURATION_S, metavar="S",
+                       help=f"seconds of wall time to watch, from the first message (default {DEFAULT_DURATION_S:g})")
+    check.add_argument("--wait", type=_seconds("--wait"), default=DEFAULT_WAIT_S, metavar="S",
+                       help=f"longest wait for the first message (default {DEFAULT_WAIT_S:g})")
     check.add_argument("--json", action="store_true", help="the verdicts as JSON")
     check.add_argument("--graph", type=Path, default=None, help="graph YAML (default: the packaged rig)")
     check.set_defaults(func=run)
@@ -57,7 +64,7 @@ def run(args) -> int:
     exp = role.expectation
     from tbm_rig_ros.nodes.hil_watch import HilWatch, Watched   # rclpy only from here on
     with HilWatch(Watched(exp.topic, exp.type_name, role.plc_topic)) as watcher:
-        observations = watcher.watch(args.duration)
+        observations = watcher.watch(args.duration, args.wait)
     verdicts = judge(exp, observations)
     print(verdicts_json(exp, verdicts) if args.json else "\n".join(verdict_lines(exp, verdicts)), flush=True)
     return exit_code(verdicts)

@@ -30,6 +30,10 @@ from tbm_rig_ros.nodes.runtime import message_class, stamp_to_ns
 
 POLL_S = 0.5          # how often the graph is asked who publishes the topic, and with which QoS
 SPIN_S = 0.05         # longest wait of one spin: the watch ends within it of its duration
+SETTLE_S = 0.25
+"""Measured: a reliable writer's first samples reach a reader that has just matched it together
+(the catch-up of the match: 3 blocks within 8 ms, then 50 ms apart). Arrivals in the first 0.25 s
+after the first one are not judged, so the join is not read as the device's burst."""
 QUIET = SubscriptionEventCallbacks(incompatible_qos=lambda _event: None)
 """No rclpy warning for a best-effort publisher: the qos rule's line says it."""
 BEST_EFFORT = rclpy_qos(contract.Qos(depth=contract.DATA_QOS.depth, reliability="best_effort"))
@@ -108,19 +112,30 @@ class HilWatch:
                 self._best_effort = self.node.create_subscription(self._type, self.watched.topic, self._on_message,
                                                                   BEST_EFFORT, event_callbacks=QUIET)
 
-    def watch(self, duration_s: float) -> Observations:
-        """Spin for `duration_s` of wall time; everything seen meanwhile."""
+    def watch(self, duration_s: float, wait_s: float = 10.0) -> Observations:
+        """Everything seen in `duration_s` of wall time from SETTLE_S after the first message's
+        arrival, which is awaited up to `wait_s` (discovery, and a device's first message). Without
+        a message by then, the window is the wait: the rules then say nothing arrived. So discovery
+        on a busy host neither shortens the window nor reads as a burst at its start."""
         start_ns = time.time_ns()
-        end_ns = start_ns + round(duration_s * 1e9)
-        next_poll_ns = start_ns
-        while (now_ns := time.time_ns()) < end_ns:
+        self._spin_until(start_ns + round(wait_s * 1e9), lambda: bool(self.messages))
+        if self.messages:
+            self._spin_until(self.messages[0].arrival_ns + round(SETTLE_S * 1e9), lambda: False)
+            self.messages.clear()
+            start_ns = time.time_ns()
+            self._spin_until(start_ns + round(duration_s * 1e9), lambda: False)
+        self._poll_graph()
+        return Observations(self.watched.topic, tuple(sorted(self.types)), tuple(self.publishers.values()),
+                            tuple(self.messages), start_ns, time.time_ns(), self._rig())
+
+    def _spin_until(self, end_ns: int, done) -> None:
+        """Spin (asking the graph for the publishers every POLL_S) until `end_ns` or `done()`."""
+        next_poll_ns = time.time_ns()
+        while (now_ns := time.time_ns()) < end_ns and not done():
             if now_ns >= next_poll_ns:
                 self._poll_graph()
                 next_poll_ns = now_ns + round(POLL_S * 1e9)
             self.executor.spin_once(timeout_sec=min(SPIN_S, max(0.0, (end_ns - now_ns) / 1e9)))
-        self._poll_graph()
-        return Observations(self.watched.topic, tuple(sorted(self.types)), tuple(self.publishers.values()),
-                            tuple(self.messages), start_ns, time.time_ns(), self._rig())
 
     def _rig(self) -> RigCondition | None:
         if not self.plc:

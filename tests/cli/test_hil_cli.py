@@ -14,9 +14,10 @@ def test_a_node_that_is_no_sensor_exits_2_naming_the_roles(capsys):
                                        "'rig', dh5980_x, dh5980_y, thermo_body\n")
 
 
-@pytest.mark.parametrize("duration", ["0", "-1", "nan", "7200"])
-def test_a_duration_out_of_range_is_refused(duration, capsys):
+@pytest.mark.parametrize("option", ["--duration", "--wait"])
+@pytest.mark.parametrize("seconds", ["0", "-1", "nan", "7200"])
+def test_a_time_out_of_range_is_refused(option, seconds, capsys):
     with pytest.raises(SystemExit) as exited:
-        cli.main(["hil", "check", "dh5980_x", "--duration", duration])
+        cli.main(["hil", "check", "dh5980_x", option, seconds])
     assert exited.value.code == EXIT_USAGE
-    assert "--duration" in capsys.readouterr().err
+    assert f"{option} {seconds} refused: allowed > 0 and ≤ 3600 s" in capsys.readouterr().err

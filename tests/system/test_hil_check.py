@@ -24,16 +24,17 @@ from tbm_rig_ros.experiment.run import DEFAULT_GRAPH
 
 pytestmark = pytest.mark.system
 
-ACCEL_S = 3.0          # 60 blocks of 50 ms
-PROBE_S = 10.0         # ≥ 5 readings of the 1 s probe, with discovery (5 in 8 s seen once)
+ACCEL_S = 3.0          # 60 blocks of 50 ms, from the first one's arrival
+PROBE_S = 8.0          # 8 readings of the 1 s probe (the rules judge from 5)
+WAIT_S = 30.0          # for the first message: discovery under the other worker's load
 CHECK_TIMEOUT_S = 90.0
 
 
-def hil_check(node: str, duration_s: float, env: dict[str, str]) -> tuple[int, dict, str]:
+def hil_check(node: str, duration_s: float, env: dict[str, str], wait_s: float = WAIT_S) -> tuple[int, dict, str]:
     """`tbm-rig hil check NODE --json` to completion: (exit code, the JSON, stderr)."""
     done = subprocess.run([sys.executable, "-m", "tbm_rig_ros.cli", "hil", "check", node, "--duration",
-                           str(duration_s), "--json"], capture_output=True, text=True, env=env,
-                          timeout=CHECK_TIMEOUT_S)
+                           str(duration_s), "--wait", str(wait_s), "--json"], capture_output=True, text=True,
+                          env=env, timeout=CHECK_TIMEOUT_S)
     return done.returncode, json.loads(done.stdout) if done.stdout.strip() else {}, done.stderr
 
 
@@ -148,6 +149,7 @@ def test_the_good_stand_in_passes(ros_env, amplitude_mps2):
 
 
 def test_nothing_publishing_is_a_fail_line(ros_env):
-    code, document, stderr = hil_check("dh5980_y", 1.0, ros_env)
+    code, document, stderr = hil_check("dh5980_y", 1.0, ros_env, wait_s=2.0)
     assert code == 1 and "Traceback" not in stderr
     assert failed(document) == ["publishers", "messages"], lines(document)
+    assert document["verdicts"][3]["measured"].startswith("0 in 2"), lines(document)   # the window: the wait
