@@ -41,8 +41,8 @@ def starts_ros(item: pytest.Item) -> bool:
 
 ROS_GROUP = "ros-graphs"
 """Under `--dist loadgroup` (pyproject.toml) every ROS test is in this one xdist group, run in turn
-on one worker from the start (the group is collected first), while the other runs the modules
-without ROS, each module a group of its own (its module fixtures made once, as under loadfile)."""
+on one worker, while the other runs the modules without ROS, each module a group of its own (its
+module fixtures made once, as under loadfile)."""
 
 
 @pytest.hookimpl(tryfirst=True)   # before `-m` deselects by marker, and before xdist reads the groups
@@ -56,8 +56,6 @@ def pytest_collection_modifyitems(config, items) -> None:
         if grouped:
             ros = item.get_closest_marker("ros") is not None
             item.add_marker(pytest.mark.xdist_group(ROS_GROUP if ros else item.nodeid.split("::")[0]))
-    if grouped:   # the ROS group first, so that a worker starts it at once (--no-loadscope-reorder)
-        items[:] = sorted(items, key=lambda item: item.get_closest_marker("ros") is None)
     config.stash[_ROS_MODULES] = {item.path for item in items if item.get_closest_marker("ros")}
 
 
