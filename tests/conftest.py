@@ -39,23 +39,13 @@ def starts_ros(item: pytest.Item) -> bool:
                 or item.get_closest_marker("system"))
 
 
-ROS_GROUP = "ros-graphs"
-"""Under `--dist loadgroup` (pyproject.toml) every ROS test is in this one xdist group, run in turn
-on one worker, while the other runs the modules without ROS, each module a group of its own (its
-module fixtures made once, as under loadfile)."""
-
-
-@pytest.hookimpl(tryfirst=True)   # before `-m` deselects by marker, and before xdist reads the groups
+@pytest.hookimpl(tryfirst=True)   # before `-m` deselects by marker
 def pytest_collection_modifyitems(config, items) -> None:
     """Mark every test that starts ROS `ros` (`-m "not ros"`: the fast tier), and note their modules:
-    they take the graph lock (`_one_graph_at_a_time`); give every test its xdist group."""
-    grouped = config.getoption("dist", default=None) == "loadgroup"
+    they take the graph lock (`_one_graph_at_a_time`)."""
     for item in items:
         if starts_ros(item) and item.get_closest_marker("ros") is None:
             item.add_marker(pytest.mark.ros)
-        if grouped:
-            ros = item.get_closest_marker("ros") is not None
-            item.add_marker(pytest.mark.xdist_group(ROS_GROUP if ros else item.nodeid.split("::")[0]))
     config.stash[_ROS_MODULES] = {item.path for item in items if item.get_closest_marker("ros")}
 
 
@@ -84,12 +74,9 @@ def _one_graph_at_a_time(request, tmp_path_factory):
     """Under pytest-xdist, a module that starts ROS processes (one with a test marked `ros`) holds a
     lock shared by the workers for all its tests and module fixtures, so one graph runs at a time as
     in a serial run (with two at once, a clean-clone run failed the bridge node's 10 s subscription
-    wait); the other worker meanwhile runs modules without ROS. Under `--dist loadgroup` (the
-    default) the ROS tests are one group on one worker already (`ROS_GROUP`): no lock is taken,
-    so the other worker never waits on it."""
+    wait); the other worker meanwhile runs modules without ROS."""
     run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
-    if (run is None or request.config.getoption("dist", default=None) == "loadgroup"
-            or request.node.path not in request.config.stash.get(_ROS_MODULES, set())):
+    if run is None or request.node.path not in request.config.stash.get(_ROS_MODULES, set()):
         yield
         return
     shared = tmp_path_factory.getbasetemp().parent   # the workers' basetemps (popen-gwN) share it
