@@ -112,7 +112,7 @@ class HilWatch:
                 self._best_effort = self.node.create_subscription(self._type, self.watched.topic, self._on_message,
                                                                   BEST_EFFORT, event_callbacks=QUIET)
 
-    def watch(self, duration_s: float, wait_s: float = 10.0) -> Observations:
+    def watch(self, duration_s: float, wait_s: float) -> Observations:
         """Everything seen in `duration_s` of wall time from SETTLE_S after the first message's
         arrival, which is awaited up to `wait_s` (discovery, and a device's first message). Without
         a message by then, the window is the wait: the rules then say nothing arrived. So discovery

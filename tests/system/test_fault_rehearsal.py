@@ -1,8 +1,9 @@
 """System test: a programme's scheduled faults through `run_experiment`. A radio dropout on dh5980_x
 and a spike on the simulator's true vibration (no PLC reaction expected to either: the PLC reads no
-accelerometer), then a silent body probe (a PLC FAULT within probe_timeout_sec + the reaction bound): the injecting nodes publish each fault's
-start and end on /rig/faults, the bag records them, and the fault section judges the PLC's
-reaction from the bag alone. The FAULT ends the run (as any interlock does), the bag up to it stays."""
+accelerometer), then a silent body probe (a PLC FAULT within probe_timeout_sec + the reaction
+bound): the injecting nodes publish each fault's start and end on /rig/faults, the bag records
+them, and the fault section judges the PLC's reaction from the bag alone (`tbm-rig analyse` and
+the paper report's findings alike). The FAULT ends the run (as any interlock does), the bag up to it stays."""
 
 from __future__ import annotations
 
@@ -125,7 +126,6 @@ def test_the_single_bag_analysis_prints_the_fault_section(rehearsal, capsys):
     printed = capsys.readouterr().out
     assert "faults rehearsed: 3, 0 not as documented" in printed
     assert "recorded: start 0.500 s, end 1.500 s rig time" in printed
-
 
 
 def test_the_paper_reports_findings_carry_the_fault_section(rehearsal):

@@ -152,4 +152,5 @@ def test_nothing_publishing_is_a_fail_line(ros_env):
     code, document, stderr = hil_check("dh5980_y", 1.0, ros_env, wait_s=2.0)
     assert code == 1 and "Traceback" not in stderr
     assert failed(document) == ["publishers", "messages"], lines(document)
-    assert document["verdicts"][3]["measured"].startswith("0 in 2"), lines(document)   # the window: the wait
+    messages = next(v for v in document["verdicts"] if v["rule"] == "messages")
+    assert messages["measured"].startswith("0 in 2"), lines(document)   # the window: the wait
