@@ -151,7 +151,6 @@ class BearingSimNode(Node):
         self.get_logger().info(f"model: {MODEL_HASH_KEY} {model_hash(params, p['vibration_model'])}")
         return params
 
-
     @property
     def now_ns(self) -> int:
         return self.offset_ns + self.model.time_ns

@@ -64,7 +64,6 @@ class Dh5980Node(Node):
                                  DATA_QOS)
         self.lost = 0
 
-
     def _sensor_for(self, source_rate_hz: float) -> Dh5980:
         if self.sensor is None or self.sensor.config.source_rate_hz != source_rate_hz:
             p = self.params

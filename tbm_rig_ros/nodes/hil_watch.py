@@ -120,16 +120,16 @@ class HilWatch:
         start_ns = time.time_ns()
         self._spin_until(start_ns + round(wait_s * 1e9), lambda: bool(self.messages))
         if self.messages:
-            self._spin_until(self.messages[0].arrival_ns + round(SETTLE_S * 1e9), lambda: False)
+            self._spin_until(self.messages[0].arrival_ns + round(SETTLE_S * 1e9))
             self.messages.clear()
             start_ns = time.time_ns()
-            self._spin_until(start_ns + round(duration_s * 1e9), lambda: False)
+            self._spin_until(start_ns + round(duration_s * 1e9))
         self._poll_graph()
         return Observations(self.watched.topic, tuple(sorted(self.types)), tuple(self.publishers.values()),
                             tuple(self.messages), start_ns, time.time_ns(), self._rig())
 
-    def _spin_until(self, end_ns: int, done) -> None:
-        """Spin (asking the graph for the publishers every POLL_S) until `end_ns` or `done()`."""
+    def _spin_until(self, end_ns: int, done=lambda: False) -> None:
+        """Spin (asking the graph for the publishers every POLL_S) until `end_ns`, or earlier once `done()`."""
         next_poll_ns = time.time_ns()
         while (now_ns := time.time_ns()) < end_ns and not done():
             if now_ns >= next_poll_ns:

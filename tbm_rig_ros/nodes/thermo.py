@@ -45,7 +45,6 @@ class ThermoNode(Node):
         self.create_subscription(BearingState, contract.in_node_namespace(contract.BEARING_STATE), self._on_state,
                                  DATA_QOS)
 
-
     def _on_state(self, msg: BearingState) -> None:
         for stamp_ns, reading_c in self.probe.update(stamp_to_ns(msg.header.stamp),
                                                      msg.body_temperature_c):
